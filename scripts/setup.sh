@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian packages meltdem needs (only those missing; no prompt), then
+# configures and builds. Usage: scripts/setup.sh [release|debug]   (default: release)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset="${1:-release}"
+
+packages=(g++ cmake ninja-build pkg-config git
+          openmpi-bin libopenmpi-dev libhdf5-openmpi-dev hdf5-tools
+          libeigen3-dev libcli11-dev libgtest-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset"
+echo "setup: built build/$preset/meltdem"

@@ -1,0 +1,64 @@
+#pragma once
+// ContactForces: evaluates every particle-particle pair of the neighbour list once (in its
+// canonical orientation) into a pair buffer, every particle-wall contact of the owned
+// particles, and sums them per particle in the fixed slot order (partners by increasing
+// id, then walls in deck order). The loops are instantiated per combination of contact
+// sub-models, so the hot loop never branches on options. Live tangential histories sit in
+// the pair slots; save()/load() move them to and from the ContactHistoryStore at rebuilds.
+#include <vector>
+
+#include "neighbor/contact_history.hpp"
+#include "neighbor/neighbor_list.hpp"
+#include "sim/material_table.hpp"
+#include "walls/primitive_wall.hpp"
+
+namespace meltdem {
+
+struct ContactStats {
+  double maxOverlapRatio = 0;  // max overlap / radius of the smaller sphere
+  std::int64_t maxOverlapIdA = -1, maxOverlapIdB = -1;  // -1 - wall index for walls
+  double elasticEnergy = 0;    // springs of owned pairs (half each for cross-rank pairs)
+  std::int64_t contacts = 0;   // touching pairs seen from owned particles (pairs counted once)
+  std::vector<Vec3> wallForce; // per wall: total force the wall exerts on owned particles
+};
+
+class ContactForces {
+ public:
+  ContactForces(const MaterialTable& materials, std::vector<PrimitiveWall> walls);
+
+  const std::vector<PrimitiveWall>& walls() const { return walls_; }
+  // Sets force and torque of every owned particle to the contact sum (overwrites).
+  void compute(ParticleStore& store, const NeighborList& list, double dt);
+  // Histories of active contacts -> store (before migration); store -> slots (after a rebuild).
+  void save(const ParticleStore& store, const NeighborList& list, ContactHistoryStore& out) const;
+  void load(const ParticleStore& store, const NeighborList& list, const ContactHistoryStore& in);
+  const ContactStats& stats() const { return stats_; }
+
+  // Per pair results of the last compute (read by heat conduction later).
+  struct PairResult {
+    Vec3 force{0, 0, 0}, torqueA{0, 0, 0}, torqueB{0, 0, 0};
+    double contactRadius = 0;  // 0 when apart
+  };
+  const std::vector<PairResult>& pairResults() const { return pairOut_; }
+
+ private:
+  template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
+  void pairLoop(ParticleStore& store, const NeighborList& list, double dt);
+  template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
+  void wallLoop(ParticleStore& store, double dt);
+
+  using PairFn = void (ContactForces::*)(ParticleStore&, const NeighborList&, double);
+  using WallFn = void (ContactForces::*)(ParticleStore&, double);
+  const MaterialTable& mat_;
+  std::vector<PrimitiveWall> walls_;
+  PairFn pairFn_ = nullptr;
+  WallFn wallFn_ = nullptr;
+  std::vector<Vec3> pairHistory_;
+  std::vector<char> pairTouch_;
+  std::vector<PairResult> pairOut_;
+  std::vector<Vec3> wallHistory_;  // [owned index * nwalls + wall]
+  std::vector<char> wallTouch_;
+  ContactStats stats_;
+};
+
+}  // namespace meltdem

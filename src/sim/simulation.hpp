@@ -1,0 +1,146 @@
+#pragma once
+// Simulation: assembles the modules a deck asks for and runs the step loop (DESIGN.md §3).
+// It is the only place that knows every module. Commands are executed in deck order;
+// `simulate` runs steps. Input problems found here (a particle outside the domain, a time
+// step the contact law cannot resolve) throw InputError with the deck location; failures
+// while stepping throw RuntimeFailure on every rank at once.
+#include <mpi.h>
+
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/log.hpp"
+#include "core/timer.hpp"
+#include "io/commands.hpp"
+#include "io/deck.hpp"
+#include "neighbor/contact_history.hpp"
+#include "neighbor/neighbor_list.hpp"
+#include "parallel/comm.hpp"
+#include "particles/particle_store.hpp"
+#include "sim/contact_forces.hpp"
+#include "sim/material_table.hpp"
+#include "sim/region.hpp"
+#include "sim/summary.hpp"
+
+namespace meltdem {
+
+class Simulation;
+
+struct RunOptions {
+  std::string outDir = ".";
+  bool quiet = false;
+  bool writeFiles = true;  // thermo.csv, summary.json, deck.resolved
+  // Called on every rank after every completed step (tests and probes observe the run).
+  std::function<void(const Simulation&)> onStep;
+};
+
+class Simulation {
+ public:
+  Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts);
+  ~Simulation();
+  // Executes every command of the deck.
+  void run();
+  const Summary& summary() const { return summary_; }
+  // Runs n more steps after the deck's commands, as a `simulate time_steps n` would
+  // (for drivers and tests that change the state between runs).
+  void advance(std::int64_t n);
+
+  // Introspection for tests.
+  const ParticleStore& particles() const { return store_; }
+  ParticleStore& particles() { return store_; }
+  const Comm* comm() const { return comm_.get(); }
+  double time() const { return time_; }
+  std::int64_t step() const { return step_; }
+  // Sum over ranks of a per-owned-particle quantity.
+  double globalSum(double local) const;
+  const ContactForces* contacts() const { return contacts_.get(); }
+  const NeighborList& neighborList() const { return list_; }
+  std::int64_t rebuildCount() const { return rebuilds_; }
+  std::int64_t globalCount() const;
+  // Force wall `k` exerts on the particles at the last force evaluation, summed over ranks.
+  Vec3 wallForce(int k) const;
+
+ private:
+  // Command handlers (simulation_setup.cpp).
+  void apply(const cmd::Command& c);
+  void ensureDomain(const SourceLoc& loc);
+  void addParticle(const Vec3& x, const Vec3& v, const Vec3& w, double r, int material,
+                   bool fixed, std::int64_t id);
+  std::int64_t nextId();
+  void insert(const cmd::Insertion& c);
+  void createParticle(const cmd::CreateParticle& c);
+  void readParticles(const cmd::ReadParticles& c);
+  void simulate(const cmd::Simulate& c);
+
+  // Step loop (simulation_run.cpp).
+  void prepareRun(const SourceLoc& loc);
+  void checkTimestep(const SourceLoc& loc);
+  void rebuild();
+  void invalidateList();
+  void computeForces();
+  void runSteps(std::int64_t n);
+  void writeThermo(bool force);
+  std::vector<std::pair<std::string, double>> thermoValues() const;
+  void failEverywhere(bool localFailed, const std::string& localMessage);
+
+  MPI_Comm mpi_;
+  int rank_ = 0, nranks_ = 1;
+  io::Deck deck_;
+  RunOptions opts_;
+  Log log_;
+
+  // Setup state gathered from commands.
+  std::optional<cmd::SimulationDomain> domain_;
+  std::array<bool, 3> periodic_{false, false, false};
+  std::vector<std::string> materialNames_;
+  std::vector<cmd::MaterialProperties> materialProps_;
+  std::vector<cmd::MaterialInteractionProperties> interactions_;
+  cmd::ContactModel particleModel_, wallModel_;
+  std::optional<cmd::SimulationTimestep> timestep_;
+  cmd::CheckTimestep checkTs_;
+  std::optional<double> skin_;
+  std::vector<Region> regions_;
+  std::vector<PrimitiveWall> walls_;
+  std::vector<cmd::ParticleTemplate> templates_;
+  std::vector<cmd::ParticleDistribution> distributions_;
+  Vec3 gravity_{0, 0, 0};
+  double logInterval_ = 0;
+  std::vector<std::string> statusColumns_{"time", "step", "particles", "ke", "max_overlap_ratio",
+                                          "wall_s", "steps_per_s"};
+  bool started_ = false;  // a simulate command has run
+  bool wallsChanged_ = false;
+
+  // Run state.
+  ParticleStore store_;
+  std::unique_ptr<Comm> comm_;
+  NeighborList list_;
+  bool listValid_ = false;
+  ContactHistoryStore history_;
+  std::unique_ptr<MaterialTable> materials_;
+  std::unique_ptr<ContactForces> contacts_;
+  std::vector<Vec3> xAtRebuild_;
+  double cutoff_ = 0;
+  double skinUsed_ = 0;
+  double dt_ = 0;
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  std::int64_t maxIdSeen_ = 0;
+  std::int64_t lostParticles_ = 0;
+  std::int64_t rebuilds_ = 0;
+  double maxOverlapRatio_ = 0;
+  bool overlapWarned_ = false;
+  WallTimer wall_;
+  double nextLogTime_ = 0;
+  std::int64_t lastLogStep_ = 0;
+  double lastLogWall_ = 0;
+  std::int64_t runStartStep_ = 0, runEndStep_ = 0;
+  double runStartWall_ = 0;
+  std::unique_ptr<std::ofstream> thermoCsv_;
+  Summary summary_;
+};
+
+}  // namespace meltdem

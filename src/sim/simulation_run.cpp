@@ -1,0 +1,385 @@
+// Simulation: the step loop (velocity Verlet, DESIGN.md §3), rebuilds and live output.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include "contact/timestep_limits.hpp"
+#include "core/errors.hpp"
+#include "sim/simulation.hpp"
+
+namespace meltdem {
+
+namespace {
+std::string fmt(double v, int prec = 4) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+}  // namespace
+
+double Simulation::globalSum(double local) const {
+  double g = 0;
+  MPI_Allreduce(&local, &g, 1, MPI_DOUBLE, MPI_SUM, mpi_);
+  return g;
+}
+
+std::int64_t Simulation::globalCount() const {
+  std::int64_t n = store_.nOwned(), g = 0;
+  MPI_Allreduce(&n, &g, 1, MPI_INT64_T, MPI_SUM, mpi_);
+  return g;
+}
+
+Vec3 Simulation::wallForce(int k) const {
+  Vec3 local = Vec3::Zero(), global;
+  if (contacts_ && k < static_cast<int>(contacts_->stats().wallForce.size()))
+    local = contacts_->stats().wallForce[static_cast<std::size_t>(k)];
+  MPI_Allreduce(local.data(), global.data(), 3, MPI_DOUBLE, MPI_SUM, mpi_);
+  return global;
+}
+
+void Simulation::failEverywhere(bool localFailed, const std::string& localMessage) {
+  // Collective: the lowest failing rank's message reaches every rank, which all throw.
+  int mine = localFailed ? rank_ : nranks_, first = nranks_;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, mpi_);
+  if (first == nranks_) return;
+  std::vector<char> buf(4096, 0);
+  if (rank_ == first) std::strncpy(buf.data(), localMessage.c_str(), buf.size() - 1);
+  MPI_Bcast(buf.data(), static_cast<int>(buf.size()), MPI_CHAR, first, mpi_);
+  throw RuntimeFailure(std::string(buf.data()));
+}
+
+void Simulation::simulate(const cmd::Simulate& c) {
+  ensureDomain(c.loc);
+  prepareRun(c.loc);
+  std::int64_t n = 0;
+  if (c.timeSteps) n = *c.timeSteps;
+  else n = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(*c.time / dt_)));
+  runSteps(n);
+}
+
+void Simulation::advance(std::int64_t n) {
+  cmd::Simulate c;
+  c.timeSteps = n;
+  simulate(c);
+}
+
+void Simulation::prepareRun(const SourceLoc& loc) {
+  if (!timestep_) throw InputError(loc, "simulate before simulation_timestep", "add simulation_timestep DT before simulate");
+  for (std::size_t m = 0; m < materialProps_.size(); ++m)
+    if (materialProps_[m].index < 0)
+      throw InputError(loc, "material '" + materialNames_[m] + "' has no material_properties",
+                       "add material_properties " + materialNames_[m] + " density ... before simulate");
+  dt_ = timestep_->dt;
+  if (!materials_) {
+    for (std::size_t m = 0; m < materialProps_.size(); ++m) materialProps_[m].index = static_cast<int>(m);
+    particleModel_.wall = false;
+    wallModel_.wall = true;
+    materials_ = std::make_unique<MaterialTable>(
+        MaterialTable::build(materialProps_, interactions_, particleModel_, wallModel_));
+  }
+  if (!contacts_ || wallsChanged_) {
+    // Keep the live histories across the change: they go to the store, then come back.
+    invalidateList();
+    contacts_ = std::make_unique<ContactForces>(*materials_, walls_);
+    wallsChanged_ = false;
+  }
+  // Radii bound the cutoff; the skin default is half the largest radius.
+  double rmax = 0;
+  for (int i = 0; i < store_.nOwned(); ++i) rmax = std::max(rmax, store_.radius()[i]);
+  double g = 0;
+  MPI_Allreduce(&rmax, &g, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+  rmax = g;
+  skinUsed_ = skin_ ? *skin_ : (rmax > 0 ? 0.5 * rmax : 1e-3);
+  if (!started_) {
+    checkTimestep(loc);
+    if (opts_.writeFiles && rank_ == 0) {
+      thermoCsv_ = std::make_unique<std::ofstream>(std::filesystem::path(opts_.outDir) / "thermo.csv");
+      std::string header;
+      for (const auto& col : statusColumns_) header += (header.empty() ? "" : ",") + col;
+      *thermoCsv_ << header << "\n";
+    }
+  } else {
+    checkTimestep(loc);
+  }
+  started_ = true;
+  rebuild();
+  computeForces();
+}
+
+void Simulation::checkTimestep(const SourceLoc& loc) {
+  // Smallest Rayleigh time over the particles present, and the Hertz contact time at the
+  // highest speed we can foresee (twice the fastest particle, or a fall through the domain).
+  double tRay = 1e300, tHertz = 1e300;
+  double vmax = 0;
+  for (int i = 0; i < store_.nOwned(); ++i) vmax = std::max(vmax, store_.v()[i].norm());
+  double gv = 0;
+  MPI_Allreduce(&vmax, &gv, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+  double fall = 0;
+  if (gravity_.norm() > 0) {
+    const Vec3 ext = domain_->high - domain_->low;
+    fall = std::sqrt(2 * gravity_.norm() * std::abs(ext.dot(gravity_.normalized())));
+  }
+  const double vImpact = std::max(2 * gv, fall);
+  for (int i = 0; i < store_.nOwned(); ++i) {
+    const auto& m = materials_->materials[static_cast<std::size_t>(store_.material()[i])];
+    const double r = store_.radius()[i];
+    tRay = std::min(tRay, contact::rayleighTime(r, m.density, m.youngsModulus, m.poissonsRatio));
+    if (vImpact > 0) {
+      const auto& pp = materials_->particlePair(static_cast<int>(store_.material()[i]), static_cast<int>(store_.material()[i]));
+      const double mass = store_.mass()[i];
+      tHertz = std::min(tHertz, contact::hertzContactTime(0.5 * mass, 0.5 * r, pp.Estar, vImpact));
+      for (const auto& w : walls_) {
+        const auto& wp = materials_->wallPair(static_cast<int>(store_.material()[i]), w.material);
+        tHertz = std::min(tHertz, contact::hertzContactTime(mass, r, wp.Estar, vImpact));
+      }
+    }
+  }
+  double buf[2] = {tRay, tHertz}, gbuf[2];
+  MPI_Allreduce(buf, gbuf, 2, MPI_DOUBLE, MPI_MIN, mpi_);
+  tRay = gbuf[0];
+  tHertz = gbuf[1];
+  if (tRay >= 1e300) return;  // no particles yet
+  std::ostringstream s;
+  s << "time step " << fmt(dt_) << " s = " << fmt(dt_ / tRay, 3) << " x Rayleigh time (" << fmt(tRay) << " s)";
+  if (tHertz < 1e300) s << ", " << fmt(dt_ / tHertz, 3) << " x Hertz contact time (" << fmt(tHertz) << " s at " << fmt(vImpact, 3) << " m/s)";
+  log_.info(s.str());
+  const SourceLoc& where = timestep_->loc;
+  if (dt_ > tRay)
+    throw InputError(where, "simulation_timestep " + fmt(dt_) + " s exceeds the Rayleigh time " + fmt(tRay) + " s: the run would blow up",
+                     "use a time step below " + fmt(checkTs_.rayleighFraction * tRay) + " s (rayleigh_fraction " +
+                         fmt(checkTs_.rayleighFraction) + "), or soften youngsModulus");
+  if (dt_ > tHertz)
+    throw InputError(where, "simulation_timestep " + fmt(dt_) + " s exceeds the Hertz contact time " + fmt(tHertz) + " s: contacts would be missed",
+                     "use a time step below " + fmt(checkTs_.hertzFraction * tHertz) + " s");
+  if (dt_ > checkTs_.rayleighFraction * tRay)
+    log_.warn(where.str() + ": time step is " + fmt(dt_ / tRay, 3) + " of the Rayleigh time, above rayleigh_fraction " + fmt(checkTs_.rayleighFraction));
+  if (dt_ > checkTs_.hertzFraction * tHertz)
+    log_.warn(where.str() + ": time step is " + fmt(dt_ / tHertz, 3) + " of the Hertz contact time, above hertz_fraction " + fmt(checkTs_.hertzFraction));
+  (void)loc;
+}
+
+void Simulation::invalidateList() {
+  // Live histories go to the store before the particle arrays change under the list.
+  if (listValid_ && contacts_) contacts_->save(store_, list_, history_);
+  listValid_ = false;
+}
+
+void Simulation::rebuild() {
+  invalidateList();
+  const MigrateResult lost = comm_->migrate(store_, &history_);
+  // Lost particles are reported by id; NaN positions are failures, not losses.
+  bool nanLost = false;
+  std::string msg;
+  for (std::size_t k = 0; k < lost.lostIds.size(); ++k)
+    if (!std::isfinite(lost.lostPositions[k].squaredNorm())) {
+      nanLost = true;
+      msg = "particle " + std::to_string(lost.lostIds[k]) + " has a non-finite position at step " +
+            std::to_string(step_) + ": the run became unstable; reduce the time step";
+    }
+  failEverywhere(nanLost, msg);
+  std::int64_t nl = static_cast<std::int64_t>(lost.lostIds.size()), gl = 0;
+  MPI_Allreduce(&nl, &gl, 1, MPI_INT64_T, MPI_SUM, mpi_);
+  if (gl > 0) {
+    lostParticles_ += gl;
+    std::string ids;
+    for (std::size_t k = 0; k < lost.lostIds.size() && k < 5; ++k) ids += " " + std::to_string(lost.lostIds[k]);
+    log_.info("step " + std::to_string(step_) + ": " + std::to_string(gl) +
+              " particle(s) left through a fixed boundary and were removed" + (rank_ == 0 && !ids.empty() ? " (ids" + ids + ")" : ""));
+  }
+  double rmax = 0;
+  for (int i = 0; i < store_.nOwned(); ++i) rmax = std::max(rmax, store_.radius()[i]);
+  double g = 0;
+  MPI_Allreduce(&rmax, &g, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+  cutoff_ = 2 * g + skinUsed_;
+  comm_->checkCutoff(cutoff_);
+  const Decomposition& d = comm_->decomposition();
+  const Vec3 lo = d.subLo() - Vec3::Constant(cutoff_), hi = d.subHi() + Vec3::Constant(cutoff_);
+  store_.permuteOwned(NeighborList::spatialOrder(store_, lo, hi, cutoff_));
+  comm_->exchangeGhosts(store_, cutoff_);
+  list_.build(store_, skinUsed_, lo, hi, cutoff_);
+  contacts_->load(store_, list_, history_);
+  listValid_ = true;
+  xAtRebuild_.assign(store_.x(), store_.x() + store_.nOwned());
+  ++rebuilds_;
+}
+
+void Simulation::computeForces() {
+  contacts_->compute(store_, list_, dt_);
+  const int n = store_.nOwned();
+  Vec3* f = store_.force();
+  const double* m = store_.mass();
+  if (gravity_.squaredNorm() > 0)
+    for (int i = 0; i < n; ++i) f[i] += m[i] * gravity_;
+  maxOverlapRatio_ = std::max(maxOverlapRatio_, contacts_->stats().maxOverlapRatio);
+}
+
+void Simulation::runSteps(std::int64_t nSteps) {
+  const WallTimer runTimer;
+  const std::int64_t firstStep = step_;
+  runStartStep_ = step_;
+  runEndStep_ = step_ + nSteps;
+  runStartWall_ = wall_.seconds();
+  lastLogWall_ = runStartWall_;
+  lastLogStep_ = step_;
+  if (nextLogTime_ <= time_) writeThermo(true);
+  const double halfDt = 0.5 * dt_;
+  const std::vector<FieldId> forward = {store_.fieldX(), store_.fieldV(), store_.fieldOmega()};
+  for (std::int64_t k = 0; k < nSteps; ++k) {
+    const int n = store_.nOwned();
+    Vec3* x = store_.x();
+    Vec3* v = store_.v();
+    Vec3* w = store_.omega();
+    const Vec3* f = store_.force();
+    const Vec3* t = store_.torque();
+    const double* m = store_.mass();
+    const double* r = store_.radius();
+    const std::int64_t* fixed = store_.fixedFlag();
+    double maxDisp2 = 0;
+    int bad = -1;
+    for (int i = 0; i < n; ++i) {
+      if (fixed[i]) continue;
+      v[i] += (halfDt / m[i]) * f[i];
+      x[i] += dt_ * v[i];
+      w[i] += (halfDt / (0.4 * m[i] * r[i] * r[i])) * t[i];
+      const double d2 = (x[i] - xAtRebuild_[static_cast<std::size_t>(i)]).squaredNorm();
+      if (!(d2 <= 1e300)) bad = i;
+      maxDisp2 = std::max(maxDisp2, d2);
+    }
+    double local[2] = {maxDisp2, bad >= 0 ? 1.0 : 0.0}, global[2];
+    MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_MAX, mpi_);
+    ++step_;
+    time_ += dt_;
+    if (global[1] > 0) {
+      std::string msg;
+      if (bad >= 0) {
+        std::ostringstream s;
+        s << "particle " << store_.id()[bad] << " at (" << x[bad].transpose() << ") has a non-finite position or velocity at step "
+          << step_ << ": the run became unstable; reduce simulation_timestep or soften youngsModulus";
+        msg = s.str();
+      }
+      failEverywhere(bad >= 0, msg);
+    }
+    if (std::sqrt(global[0]) > skinUsed_) {
+      // A particle outran the skin within one rebuild interval: contacts may have been missed.
+      int who = -1;
+      for (int i = 0; i < n; ++i)
+        if ((x[i] - xAtRebuild_[static_cast<std::size_t>(i)]).squaredNorm() > skinUsed_ * skinUsed_) who = i;
+      std::string msg;
+      if (who >= 0) {
+        std::ostringstream s;
+        s << "particle " << store_.id()[who] << " at (" << x[who].transpose() << ") moved "
+          << (x[who] - xAtRebuild_[static_cast<std::size_t>(who)]).norm() << " m in one step at step " << step_
+          << ", more than the neighbor skin (" << skinUsed_ << " m); reduce simulation_timestep or enlarge neighbor_skin";
+        msg = s.str();
+      }
+      if (listValid_) failEverywhere(who >= 0, msg);
+    }
+    if (std::sqrt(global[0]) > 0.5 * skinUsed_) rebuild();
+    else comm_->updateGhosts(store_, forward);
+    computeForces();
+    {
+      const int n2 = store_.nOwned();
+      Vec3* v2 = store_.v();
+      Vec3* w2 = store_.omega();
+      const Vec3* f2 = store_.force();
+      const Vec3* t2 = store_.torque();
+      const double* m2 = store_.mass();
+      const double* r2 = store_.radius();
+      const std::int64_t* fx2 = store_.fixedFlag();
+      for (int i = 0; i < n2; ++i) {
+        if (fx2[i]) continue;
+        v2[i] += (halfDt / m2[i]) * f2[i];
+        w2[i] += (halfDt / (0.4 * m2[i] * r2[i] * r2[i])) * t2[i];
+      }
+    }
+    const auto& st = contacts_->stats();
+    if (st.maxOverlapRatio > 0.5) {
+      std::ostringstream s;
+      s << "overlap of " << fmt(100 * st.maxOverlapRatio, 3) << " % of the radius between particle " << st.maxOverlapIdA << " and "
+        << (st.maxOverlapIdB < 0 ? "wall " + std::to_string(-1 - st.maxOverlapIdB) : "particle " + std::to_string(st.maxOverlapIdB))
+        << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities";
+      failEverywhere(true, s.str());
+    }
+    if (time_ + 1e-12 * dt_ >= nextLogTime_ || k + 1 == nSteps) writeThermo(k + 1 == nSteps);
+    if (opts_.onStep) opts_.onStep(*this);
+  }
+  RunRecord rec;
+  rec.steps = step_ - firstStep;
+  rec.wallSeconds = runTimer.seconds();
+  const double np = static_cast<double>(globalCount());
+  rec.particleStepsPerSecond = rec.wallSeconds > 0 ? np * static_cast<double>(rec.steps) / rec.wallSeconds : 0;
+  summary_.runs.push_back(rec);
+  if (log_.rank0() && !opts_.quiet && isatty(fileno(stdout))) std::printf("\n");
+}
+
+std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
+  const int n = store_.nOwned();
+  double ke = 0;
+  for (int i = 0; i < n; ++i) {
+    const double m = store_.mass()[i], r = store_.radius()[i];
+    ke += 0.5 * m * store_.v()[i].squaredNorm() + 0.5 * 0.4 * m * r * r * store_.omega()[i].squaredNorm();
+  }
+  double local[2] = {ke, static_cast<double>(n)}, global[2];
+  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, mpi_);
+  double ov = contacts_ ? contacts_->stats().maxOverlapRatio : 0, gov = 0;
+  MPI_Allreduce(&ov, &gov, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+  const double wall = wall_.seconds();
+  const double sps = wall > lastLogWall_ ? static_cast<double>(step_ - lastLogStep_) / (wall - lastLogWall_) : 0;
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& col : statusColumns_) {
+    double val = 0;
+    if (col == "time") val = time_;
+    else if (col == "step") val = static_cast<double>(step_);
+    else if (col == "particles") val = global[1];
+    else if (col == "ke") val = global[0];
+    else if (col == "max_overlap_ratio") val = gov;
+    else if (col == "wall_s") val = wall;
+    else if (col == "steps_per_s") val = sps;
+    out.emplace_back(col, val);
+  }
+  return out;
+}
+
+void Simulation::writeThermo(bool force) {
+  if (!force && time_ + 1e-12 * dt_ < nextLogTime_) return;
+  const auto vals = thermoValues();
+  if (logInterval_ > 0)
+    while (nextLogTime_ <= time_ + 1e-12 * dt_) nextLogTime_ += logInterval_;
+  else
+    nextLogTime_ = 1e300;
+  if (rank_ == 0) {
+    if (thermoCsv_) {
+      std::string line;
+      char b[64];
+      for (const auto& [name, v] : vals) {
+        if (name == "step" || name == "particles") std::snprintf(b, sizeof b, "%lld", static_cast<long long>(v));
+        else std::snprintf(b, sizeof b, "%.17g", v);
+        line += (line.empty() ? "" : ",") + std::string(b);
+      }
+      *thermoCsv_ << line << "\n";
+      thermoCsv_->flush();
+    }
+    if (!opts_.quiet) {
+      const double done = runEndStep_ > runStartStep_ ? static_cast<double>(step_ - runStartStep_) / static_cast<double>(runEndStep_ - runStartStep_) : 1;
+      const double elapsed = wall_.seconds() - runStartWall_;
+      const double eta = done > 0 ? elapsed * (1 - done) / done : 0;
+      std::string line;
+      for (const auto& [name, v] : vals) line += name + " " + fmt(v, 6) + "  ";
+      if (isatty(fileno(stdout))) {
+        std::printf("\r[%5.1f%%] %sETA %s s   ", 100 * done, line.c_str(), fmt(eta, 3).c_str());
+      } else {
+        std::printf("%s\n", line.c_str());
+      }
+      std::fflush(stdout);
+    }
+  }
+  lastLogStep_ = step_;
+  lastLogWall_ = wall_.seconds();
+}
+
+}  // namespace meltdem

@@ -1,0 +1,37 @@
+#pragma once
+// Run summary: summary.json at the end of a run, and the checksum that identifies a final
+// state bit for bit (positions and velocities hashed in global-id order).
+#include <mpi.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "particles/particle_store.hpp"
+
+namespace meltdem {
+
+struct RunRecord {
+  std::int64_t steps = 0;
+  double wallSeconds = 0;
+  double particleStepsPerSecond = 0;
+};
+
+struct Summary {
+  std::int64_t step = 0;
+  double time = 0;
+  std::int64_t particles = 0;
+  std::int64_t lostParticles = 0;
+  double wallSeconds = 0;
+  double particleStepsPerSecond = 0;
+  std::string checksum;
+  double maxOverlapRatio = 0;
+  std::vector<RunRecord> runs;
+  std::string toJson() const;
+};
+
+// FNV-1a over (id, x, v) of every owned particle, gathered and sorted by id. Collective;
+// the result is valid on every rank.
+std::string stateChecksum(MPI_Comm comm, const ParticleStore& store);
+
+}  // namespace meltdem

@@ -1,0 +1,45 @@
+# Tests: GoogleTest executables registered with CTest.
+#   tests/unit/test_*.cpp    one executable per file, run serially (MPI singleton)
+#   tests/verify/test_*.cpp  physics against analytic answers, one executable per file
+#   tests/mpi/test_*.cpp     run under mpirun at 1, 2 and 4 ranks
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(meltdem_test_main STATIC test_main.cpp)
+target_link_libraries(meltdem_test_main PUBLIC meltdem_lib GTest::gtest)
+target_include_directories(meltdem_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+set(MELTDEM_TEST_ENV
+  "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;MELTDEM_SOURCE_DIR=${CMAKE_SOURCE_DIR};MELTDEM_BINARY=$<TARGET_FILE:meltdem>")
+
+function(meltdem_serial_tests folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${folder}_${name} ${src})
+    target_link_libraries(${folder}_${name} PRIVATE meltdem_test_main)
+    add_dependencies(${folder}_${name} meltdem)
+    gtest_discover_tests(${folder}_${name}
+      TEST_PREFIX "${folder}."
+      DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS ${folder})
+  endforeach()
+endfunction()
+
+meltdem_serial_tests(unit)
+meltdem_serial_tests(verify)
+
+file(GLOB mpi_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cpp)
+foreach(src ${mpi_srcs})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(mpi_${name} ${src})
+  target_link_libraries(mpi_${name} PRIVATE meltdem_test_main)
+  add_dependencies(mpi_${name} meltdem)
+  foreach(np 1 2 4)
+    add_test(NAME mpi.${name}.np${np}
+      COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${np}
+              $<TARGET_FILE:mpi_${name}>)
+    set_tests_properties(mpi.${name}.np${np} PROPERTIES
+      ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS mpi PROCESSORS ${np} TIMEOUT 600)
+  endforeach()
+endforeach()
