@@ -4,7 +4,10 @@
 #include <hdf5.h>
 #include <mpi.h>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -44,6 +47,9 @@ int runDeck(const std::string& deck, const std::string& out, const std::vector<s
   meltdem::RunOptions opts;
   opts.outDir = out;
   opts.quiet = quiet;
+  // mpirun hands every rank a pseudo-terminal even when its output goes to a file, so a
+  // rewritten progress line is used only for runs started without mpirun on a terminal.
+  opts.progressLine = isatty(fileno(stdout)) && !std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_RANK");
   meltdem::Simulation sim(MPI_COMM_WORLD, std::move(parsed), opts);
   sim.run();
   if (rankOf() == 0 && !quiet) {

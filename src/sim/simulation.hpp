@@ -34,6 +34,7 @@ struct RunOptions {
   std::string outDir = ".";
   bool quiet = false;
   bool writeFiles = true;  // thermo.csv, summary.json, deck.resolved
+  bool progressLine = false;  // rewrite one terminal line (\r) instead of printing lines
   // Called on every rank after every completed step (tests and probes observe the run).
   std::function<void(const Simulation&)> onStep;
 };

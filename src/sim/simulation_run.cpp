@@ -1,6 +1,4 @@
 // Simulation: the step loop (velocity Verlet, DESIGN.md §3), rebuilds and live output.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -300,7 +298,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
     const auto& st = contacts_->stats();
     if (st.maxOverlapRatio > 0.5) {
       std::ostringstream s;
-      s << "overlap of " << fmt(100 * st.maxOverlapRatio, 3) << " % of the radius between particle " << st.maxOverlapIdA << " and "
+      s << "overlap of " << fmt(100 * st.maxOverlapRatio, 4) << " % of the radius between particle " << st.maxOverlapIdA << " and "
         << (st.maxOverlapIdB < 0 ? "wall " + std::to_string(-1 - st.maxOverlapIdB) : "particle " + std::to_string(st.maxOverlapIdB))
         << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities";
       failEverywhere(true, s.str());
@@ -314,7 +312,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
   const double np = static_cast<double>(globalCount());
   rec.particleStepsPerSecond = rec.wallSeconds > 0 ? np * static_cast<double>(rec.steps) / rec.wallSeconds : 0;
   summary_.runs.push_back(rec);
-  if (log_.rank0() && !opts_.quiet && isatty(fileno(stdout))) std::printf("\n");
+  if (log_.rank0() && !opts_.quiet && opts_.progressLine) std::printf("\n");
 }
 
 std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
@@ -370,11 +368,11 @@ void Simulation::writeThermo(bool force) {
       const double eta = done > 0 ? elapsed * (1 - done) / done : 0;
       std::string line;
       for (const auto& [name, v] : vals) line += name + " " + fmt(v, 6) + "  ";
-      if (isatty(fileno(stdout))) {
-        std::printf("\r[%5.1f%%] %sETA %s s   ", 100 * done, line.c_str(), fmt(eta, 3).c_str());
-      } else {
-        std::printf("%s\n", line.c_str());
-      }
+      char head[64];
+      std::snprintf(head, sizeof head, "[%5.1f%%] ", 100 * done);
+      const std::string tail = "ETA " + fmt(eta, 3) + " s";
+      if (opts_.progressLine) std::printf("\r%s%s%s   ", head, line.c_str(), tail.c_str());
+      else std::printf("%s%s%s\n", head, line.c_str(), tail.c_str());
       std::fflush(stdout);
     }
   }

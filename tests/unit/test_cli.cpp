@@ -1,0 +1,142 @@
+// The meltdem command line as a user meets it: exit codes (0 ok, 1 input error, 2 runtime
+// failure), messages that name deck:line:col, and the files a run leaves in --out.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+std::string binary() {
+  const char* b = std::getenv("MELTDEM_BINARY");
+  return b ? b : "meltdem";
+}
+
+Result run(const std::string& args) {
+  Result r;
+  const std::string cmd = binary() + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("meltdem_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+const char* kGoodDeck =
+    "# two spheres\n"
+    "simulation_domain low (-0.02,-0.02,-0.02) high (0.02,0.02,0.02)\n"
+    "boundary_conditions x fixed y fixed z fixed\n"
+    "materials {steel}\n"
+    "material_properties steel density 7800 youngsModulus 2e11 poissonsRatio 0.3 &\n"
+    "    coefficientRestitution 0.9 coefficientFriction 0.3\n"
+    "particle_template id ball material steel radius 0.005\n"
+    "create_particle template ball position (-0.0050005,0,0) velocity (0.5,0,0)\n"
+    "create_particle template ball position (0.0050005,0,0) velocity (-0.5,0,0)\n"
+    "variable dt equal 1e-8\n"
+    "simulation_timestep ${dt}\n"
+    "write_to_terminal_timestep 1e-5\n"
+    "status_style {time,step,ke}\n"
+    "simulate time 4e-5\n";
+}  // namespace
+
+TEST(Cli, VersionNamesMpiAndHdf5) {
+  const Result r = run("version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("meltdem"), std::string::npos);
+  EXPECT_NE(r.output.find("MPI:"), std::string::npos);
+  EXPECT_NE(r.output.find("HDF5:"), std::string::npos);
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "run ", "check ", "version "}) {
+    const Result r = run(std::string(sub) + "--help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << r.output;
+  }
+  EXPECT_EQ(run("").code, 1);  // no subcommand is a usage error
+}
+
+TEST(Cli, RunWritesLogSummaryAndResolvedDeck) {
+  const fs::path d = tempDir("run");
+  write(d / "good.in", kGoodDeck);
+  const Result r = run("run " + (d / "good.in").string() + " --out " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream csv(d / "out" / "thermo.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "time,step,ke");  // status_style's order and spelling
+  int rows = 0;
+  while (std::getline(csv, row)) ++rows;
+  EXPECT_EQ(rows, 5);  // t = 0, 1e-5, 2e-5, 3e-5, 4e-5
+  std::stringstream js;
+  js << std::ifstream(d / "out" / "summary.json").rdbuf();
+  for (const char* key : {"\"step\": 4000", "\"particles\": 2", "\"checksum\"", "\"runs\"", "\"wall_s\"", "\"particle_steps_per_s\""})
+    EXPECT_NE(js.str().find(key), std::string::npos) << key << "\n" << js.str();
+  std::stringstream resolved;
+  resolved << std::ifstream(d / "out" / "deck.resolved").rdbuf();
+  EXPECT_NE(resolved.str().find("simulation_timestep 1e-08"), std::string::npos) << resolved.str();
+}
+
+TEST(Cli, CheckReportsEveryErrorWithLocation) {
+  const fs::path d = tempDir("check");
+  std::string deck = kGoodDeck;
+  deck.replace(deck.find("youngsModulus"), 13, "youngModulus");          // line 5
+  deck.replace(deck.find("radius 0.005"), 12, "radius -0.005");          // line 7
+  write(d / "bad.in", deck);
+  const Result r = run("check " + (d / "bad.in").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("bad.in:5:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("youngsModulus"), std::string::npos) << r.output;  // did you mean
+  EXPECT_NE(r.output.find("bad.in:7:"), std::string::npos) << r.output;
+  EXPECT_EQ(run("check " + (d / "missing.in").string()).code, 1);
+  write(d / "good.in", kGoodDeck);
+  EXPECT_EQ(run("check " + (d / "good.in").string()).code, 0);
+}
+
+TEST(Cli, TimestepAboveRayleighTimeIsRefusedBeforeStepOne) {
+  const fs::path d = tempDir("dt");
+  std::string deck = kGoodDeck;
+  deck.replace(deck.find("1e-8"), 4, "1e-5");  // Rayleigh time of this steel ball: 5.4 us
+  write(d / "dt.in", deck);
+  const Result r = run("run " + (d / "dt.in").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("dt.in:11:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Rayleigh"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
+}
+
+TEST(Cli, RuntimeFailureExitsTwoAndNamesTheParticles) {
+  const fs::path d = tempDir("overlap");
+  // A very soft ball hitting another at 60 m/s overlaps by far more than half its radius.
+  std::string deck = kGoodDeck;
+  deck.replace(deck.find("2e11"), 4, "1e5");
+  deck.replace(deck.find("velocity (0.5,0,0)"), 18, "velocity (30,0,0)");
+  deck.replace(deck.find("velocity (-0.5,0,0)"), 19, "velocity (-30,0,0)");
+  deck.replace(deck.find("simulate time 4e-5"), 18, "simulate time 4e-4");
+  write(d / "soft.in", deck);
+  const Result r = run("run " + (d / "soft.in").string() + " --out " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("overlap"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("particle 1"), std::string::npos) << r.output;
+}
