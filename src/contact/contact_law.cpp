@@ -8,7 +8,7 @@
 // dx/dt = (4/5) dy/dtau, so the restitution is exp(-pi z / sqrt(1 - z^2)) with
 // z = c / sqrt(5) = |beta|: the input e, exactly, as long as the contact ends when the
 // overlap returns to zero (no clamping of the attractive end of the normal force). Direct
-// RK4 of the first ODE agrees to 1e-8 for e = 0.1 ... 0.99 (tests/unit/test_contact_impact.cpp
+// RK4 of the first ODE agrees to 2e-8 for e = 0.1 ... 0.99 (tests/unit/test_contact_impact.cpp
 // repeats it), far inside the 0.1 % that would call for a calibration.
 #include <cmath>
 #include <numbers>

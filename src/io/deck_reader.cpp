@@ -159,8 +159,11 @@ void DeckReader::handleVariable(const LogicalLine& line, bool ok) {
                                            : "names are letters, digits and _, not starting with a digit");
     return;
   }
-  vars_[key] = std::nullopt;  // until it evaluates: later uses then fail silently
+  // Every failure below is reported (or follows one already reported), then poisons the
+  // name so its later uses fail silently instead of repeating "undefined variable".
+  auto poison = [this, &key] { vars_[key] = std::nullopt; };
   if (style.text != "equal") {
+    poison();
     if (style.text.empty())
       diags_.error(line.loc(name.off), "missing 'equal' after the variable name " + shown(name.text),
                    "write 'variable " + key + " equal EXPR'");
@@ -170,12 +173,14 @@ void DeckReader::handleVariable(const LogicalLine& line, bool ok) {
     return;
   }
   if (exprOff >= line.text.size()) {
+    poison();
     diags_.error(line.loc(style.off), "missing expression after 'equal'", "write 'variable " + key + " equal EXPR'");
     return;
   }
-  if (!ok) return;
+  if (!ok) return poison();
   auto r = evaluateExpr(std::string_view(line.text).substr(exprOff), vars_);
   if (auto* e = std::get_if<ExprError>(&r)) {
+    poison();
     if (!e->silent)
       diags_.error(line.loc(exprOff + e->off), e->message + " in the definition of " + shown(name.text), e->hint);
     return;

@@ -32,7 +32,7 @@ void Comm::exchangeBytes(int sendRank, const std::vector<unsigned char>& out, in
                static_cast<int>(nIn), MPI_BYTE, orNull(recvRank), 12, comm_, MPI_STATUS_IGNORE);
 }
 
-MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload) {
+MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, bool wrap) {
   MigrateResult result;
   store.clearGhosts();
   swaps_.clear();
@@ -49,6 +49,7 @@ MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload) {
       double& c = x[i][a];
       if (decomp_.periodic(a)) {
         // One wrap is enough: a particle never moves more than the skin between rebuilds.
+        if (!wrap) continue;
         if (c >= hi[a]) c -= len[a];
         else if (c < lo[a]) c += len[a];
       } else if (c < lo[a] || c > hi[a]) {

@@ -4,8 +4,10 @@
 //
 //   migrate()        owned particles whose centre left this subdomain move to the rank that
 //                    now owns them, with every kMigrate field and their attached payload
-//                    (contact histories). Periodic coordinates are wrapped first; particles
-//                    beyond a fixed boundary are removed and reported.
+//                    (contact histories). With wrap = true periodic coordinates are wrapped
+//                    into the box first; without, a particle slightly past a periodic face
+//                    stays with the edge slab (its image reaches the far side as a ghost).
+//                    Particles beyond a fixed boundary are removed and reported.
 //   exchangeGhosts() drops all ghosts and builds copies of every particle within `cutoff`
 //                    of a face, edge or corner of a neighbour (and of this rank's own
 //                    periodic images), axis by axis: x, then y including the x ghosts, then z.
@@ -52,7 +54,7 @@ class Comm {
   const Decomposition& decomposition() const { return decomp_; }
   Decomposition& decomposition() { return decomp_; }
 
-  MigrateResult migrate(ParticleStore& store, MigrationPayload* payload);
+  MigrateResult migrate(ParticleStore& store, MigrationPayload* payload, bool wrap = true);
   void exchangeGhosts(ParticleStore& store, double cutoff);
   void updateGhosts(ParticleStore& store, const std::vector<FieldId>& fields);
   void reverseSum(ParticleStore& store, const std::vector<FieldId>& fields);

@@ -10,8 +10,10 @@ ParticleStore::ParticleStore() {
   fX_ = addField({"x", FieldType::Double, 3, kState | kForward});
   fV_ = addField({"v", FieldType::Double, 3, kState | kForward});
   fOmega_ = addField({"omega", FieldType::Double, 3, kState | kForward});
-  fForce_ = addField({"force", FieldType::Double, 3, 0});
-  fTorque_ = addField({"torque", FieldType::Double, 3, 0});
+  // Forces travel and are checkpointed because a step's second half-kick and the next
+  // step's first use them: recomputing them would advance the contact histories twice.
+  fForce_ = addField({"force", FieldType::Double, 3, kMigrate | kCheckpoint});
+  fTorque_ = addField({"torque", FieldType::Double, 3, kMigrate | kCheckpoint});
   fRadius_ = addField({"radius", FieldType::Double, 1, kState});
   fMass_ = addField({"mass", FieldType::Double, 1, kState});
   fMaterial_ = addField({"material", FieldType::Int64, 1, kState});

@@ -80,7 +80,10 @@ class Simulation {
   // Step loop (simulation_run.cpp).
   void prepareRun(const SourceLoc& loc);
   void checkTimestep(const SourceLoc& loc);
-  void rebuild();
+  // scheduled: triggered by the skin (wraps periodic coordinates, restarts the displacement
+  // clock). Otherwise a silent rebuild that leaves every particle's bits and the rebuild
+  // schedule untouched, so runs split by simulate commands or restarts stay bitwise equal.
+  void rebuild(bool scheduled);
   void invalidateList();
   void computeForces();
   void runSteps(std::int64_t n);
@@ -114,6 +117,7 @@ class Simulation {
                                           "wall_s", "steps_per_s"};
   bool started_ = false;  // a simulate command has run
   bool wallsChanged_ = false;
+  bool forcesValid_ = false;  // force/torque belong to the current state
 
   // Run state.
   ParticleStore store_;
@@ -123,7 +127,7 @@ class Simulation {
   ContactHistoryStore history_;
   std::unique_ptr<MaterialTable> materials_;
   std::unique_ptr<ContactForces> contacts_;
-  std::vector<Vec3> xAtRebuild_;
+  FieldId fXRef_ = -1;  // positions at the last scheduled rebuild (decides the next one)
   double cutoff_ = 0;
   double skinUsed_ = 0;
   double dt_ = 0;

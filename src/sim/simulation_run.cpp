@@ -105,8 +105,12 @@ void Simulation::prepareRun(const SourceLoc& loc) {
     checkTimestep(loc);
   }
   started_ = true;
-  rebuild();
-  computeForces();
+  rebuild(false);
+  // Particles added by other ranks' commands count too: agree globally.
+  int valid = forcesValid_ ? 1 : 0, all = 0;
+  MPI_Allreduce(&valid, &all, 1, MPI_INT, MPI_MIN, mpi_);
+  if (!all) computeForces();
+  forcesValid_ = true;
 }
 
 void Simulation::checkTimestep(const SourceLoc& loc) {
@@ -167,9 +171,9 @@ void Simulation::invalidateList() {
   listValid_ = false;
 }
 
-void Simulation::rebuild() {
+void Simulation::rebuild(bool scheduled) {
   invalidateList();
-  const MigrateResult lost = comm_->migrate(store_, &history_);
+  const MigrateResult lost = comm_->migrate(store_, &history_, scheduled);
   // Lost particles are reported by id; NaN positions are failures, not losses.
   bool nanLost = false;
   std::string msg;
@@ -202,7 +206,10 @@ void Simulation::rebuild() {
   list_.build(store_, skinUsed_, lo, hi, cutoff_);
   contacts_->load(store_, list_, history_);
   listValid_ = true;
-  xAtRebuild_.assign(store_.x(), store_.x() + store_.nOwned());
+  if (scheduled) {
+    Vec3* xref = store_.col<Vec3>(fXRef_);
+    for (int i = 0; i < store_.nOwned(); ++i) xref[i] = store_.x()[i];
+  }
   ++rebuilds_;
 }
 
@@ -237,6 +244,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
     const double* m = store_.mass();
     const double* r = store_.radius();
     const std::int64_t* fixed = store_.fixedFlag();
+    const Vec3* xref = store_.col<Vec3>(fXRef_);
     double maxDisp2 = 0;
     int bad = -1;
     for (int i = 0; i < n; ++i) {
@@ -244,7 +252,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
       v[i] += (halfDt / m[i]) * f[i];
       x[i] += dt_ * v[i];
       w[i] += (halfDt / (0.4 * m[i] * r[i] * r[i])) * t[i];
-      const double d2 = (x[i] - xAtRebuild_[static_cast<std::size_t>(i)]).squaredNorm();
+      const double d2 = (x[i] - xref[i]).squaredNorm();
       if (!(d2 <= 1e300)) bad = i;
       maxDisp2 = std::max(maxDisp2, d2);
     }
@@ -266,18 +274,18 @@ void Simulation::runSteps(std::int64_t nSteps) {
       // A particle outran the skin within one rebuild interval: contacts may have been missed.
       int who = -1;
       for (int i = 0; i < n; ++i)
-        if ((x[i] - xAtRebuild_[static_cast<std::size_t>(i)]).squaredNorm() > skinUsed_ * skinUsed_) who = i;
+        if ((x[i] - xref[i]).squaredNorm() > skinUsed_ * skinUsed_) who = i;
       std::string msg;
       if (who >= 0) {
         std::ostringstream s;
         s << "particle " << store_.id()[who] << " at (" << x[who].transpose() << ") moved "
-          << (x[who] - xAtRebuild_[static_cast<std::size_t>(who)]).norm() << " m in one step at step " << step_
+          << (x[who] - xref[who]).norm() << " m in one step at step " << step_
           << ", more than the neighbor skin (" << skinUsed_ << " m); reduce simulation_timestep or enlarge neighbor_skin";
         msg = s.str();
       }
       if (listValid_) failEverywhere(who >= 0, msg);
     }
-    if (std::sqrt(global[0]) > 0.5 * skinUsed_) rebuild();
+    if (std::sqrt(global[0]) > 0.5 * skinUsed_) rebuild(true);
     else comm_->updateGhosts(store_, forward);
     computeForces();
     {

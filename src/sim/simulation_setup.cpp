@@ -30,6 +30,7 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
   MPI_Comm_rank(mpi_, &rank_);
   MPI_Comm_size(mpi_, &nranks_);
   log_ = Log(rank_, opts_.quiet);
+  fXRef_ = store_.addField({"x_rebuild", FieldType::Double, 3, kMigrate | kCheckpoint});
   if (opts_.writeFiles && rank_ == 0) {
     std::error_code ec;
     std::filesystem::create_directories(opts_.outDir, ec);
@@ -90,6 +91,7 @@ void Simulation::apply(const cmd::Command& command) {
           [&](const cmd::PrimitiveWall& c) {
             walls_.push_back(PrimitiveWall::fromCommand(c));
             wallsChanged_ = true;  // contact forces are rebuilt at the next simulate
+            forcesValid_ = false;
           },
           [&](const cmd::ParticleTemplate& c) { templates_.push_back(c); },
           [&](const cmd::ParticleDistribution& c) { distributions_.push_back(c); },
@@ -139,9 +141,11 @@ void Simulation::addParticle(const Vec3& x, const Vec3& v, const Vec3& w, double
   maxIdSeen_ = std::max(maxIdSeen_, id);
   if (comm_->decomposition().ownerOf(x) != rank_) return;
   invalidateList();
+  forcesValid_ = false;
   const int i = store_.appendOwned();
   store_.id()[i] = id;
   store_.x()[i] = x;
+  store_.col<Vec3>(fXRef_)[i] = x;
   store_.v()[i] = fixed ? Vec3::Zero() : v;
   store_.omega()[i] = fixed ? Vec3::Zero() : w;
   store_.radius()[i] = r;

@@ -71,3 +71,26 @@ TEST(Determinism, SettlingBedWithWallsAndHistories) {
       "simulation_timestep 1e-5\n"
       "simulate time_steps 2500\n");
 }
+
+// A run split into two simulate commands (each starts with a rebuild of the lists) ends
+// in the same bits as one straight run: rebuilds never touch the particle state, so a
+// restart can continue bit for bit.
+TEST(Determinism, SplitRunEqualsStraightRun) {
+  const std::string setup =
+      "simulation_domain low (0,0,0) high (0.02,0.02,0.03)\n"
+      "boundary_conditions x periodic y periodic z fixed\n"
+      "materials {m}\n"
+      "material_properties m density 2500 youngsModulus 5e6 poissonsRatio 0.25 "
+      "coefficientRestitution 0.7 coefficientFriction 0.5\n"
+      "primitive_wall id floor material m type plane normal_axis z offset 0\n"
+      "particle_template id s material m radius 0.001\n"
+      "particle_distribution id d templates {s} fractions {1}\n"
+      "region id fill type block low (0,0,0) high (0.02,0.02,0.03)\n"
+      "insertion mode pack region fill particle_distribution d target_particle_count 600 seed 9 "
+      "velocity uniform (0.3,0.2,0) (0.3,0.3,0.3)\n"
+      "enable_gravity\n"
+      "simulation_timestep 1e-5\n";
+  const std::string straight = checksumOn(MPI_COMM_WORLD, setup + "simulate time_steps 1600\n");
+  const std::string split = checksumOn(MPI_COMM_WORLD, setup + "simulate time_steps 700\nsimulate time_steps 900\n");
+  EXPECT_EQ(straight, split);
+}

@@ -18,8 +18,8 @@ struct Result {
 };
 
 std::string binary() {
-  const char* b = std::getenv("MELTDEM_BINARY");
-  return b ? b : "meltdem";
+  const char* b = std::getenv("MELTDEM_BINARY");  // lets a test run an installed binary
+  return b ? b : MELTDEM_BINARY_PATH;
 }
 
 Result run(const std::string& args) {

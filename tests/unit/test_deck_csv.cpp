@@ -72,7 +72,8 @@ TEST_F(DeckCsv, GoodFileFillsRows) {
 
 TEST_F(DeckCsv, OnlyPositionsInAnyColumnOrder) {
   csv("z,x,y\n3,1,2\n");
-  const auto& r = std::get<cmd::ReadParticles>(parse().commands.back());
+  const auto d = parse();
+  const auto& r = std::get<cmd::ReadParticles>(d.commands.back());
   ASSERT_EQ(r.rows.size(), 1u);
   EXPECT_EQ(r.rows[0].x, Vec3(1, 2, 3));
   EXPECT_FALSE(r.rows[0].id);

@@ -143,6 +143,15 @@ TEST(DeckVariables, FailedDefinitionDoesNotCascadeIntoItsUses) {
             {"division by zero"});
 }
 
+TEST(DeckVariables, SelfReferenceBeforeDefinitionIsAnError) {
+  expectOne(kPre + "variable x equal x + 1\nneighbor_skin ${x}\n", "deck.in:5:18", {"undefined variable 'x'"});
+}
+
+TEST(DeckVariables, RedefinitionUsesTheOldValue) {
+  const auto d = parse(kPre + "variable x equal 1\nvariable x equal x + 1\nneighbor_skin ${x}\n");
+  EXPECT_DOUBLE_EQ(std::get<cmd::NeighborSkin>(d.commands.back()).skin, 2.0);
+}
+
 TEST(DeckVariables, CommandLineVarOverridesDeckSilently) {
   DeckOptions o;
   o.vars = {{"dt", "2*1e-6"}};
