@@ -7,7 +7,7 @@ namespace meltdem::io {
 
 namespace {
 // The name -> parser registry: the only place a command word is spelled.
-constexpr std::array<std::pair<std::string_view, CommandParser>, 23> kParsers{{
+constexpr std::array<std::pair<std::string_view, CommandParser>, 31> kParsers{{
     {"simulation_domain", parseSimulationDomain},
     {"boundary_conditions", parseBoundaryConditions},
     {"materials", parseMaterials},
@@ -31,6 +31,14 @@ constexpr std::array<std::pair<std::string_view, CommandParser>, 23> kParsers{{
     {"simulate", parseSimulate},
     {"enable_heat_transfer", parseEnableHeatTransfer},
     {"enable_particle_melting", parseEnableParticleMelting},
+    {"processors", parseProcessors},
+    {"balance", parseBalance},
+    {"set", parseSet},
+    {"enable_cfd_coupling", parseEnableCfdCoupling},
+    {"write_restart", parseWriteRestart},
+    {"restart", parseRestart},
+    {"read_restart", parseReadRestart},
+    {"output_settings", parseOutputSettings},
 }};
 }  // namespace
 

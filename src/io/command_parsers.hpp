@@ -41,5 +41,17 @@ void parseStatusStyle(ParseContext&, const CommandLine&);
 void parseSimulate(ParseContext&, const CommandLine&);
 void parseEnableHeatTransfer(ParseContext&, const CommandLine&);
 void parseEnableParticleMelting(ParseContext&, const CommandLine&);
+void parseProcessors(ParseContext&, const CommandLine&);
+void parseBalance(ParseContext&, const CommandLine&);
+void parseSet(ParseContext&, const CommandLine&);
+void parseEnableCfdCoupling(ParseContext&, const CommandLine&);
+void parseWriteRestart(ParseContext&, const CommandLine&);
+void parseRestart(ParseContext&, const CommandLine&);
+void parseReadRestart(ParseContext&, const CommandLine&);
+void parseOutputSettings(ParseContext&, const CommandLine&);
+
+// Rules that need the whole deck (e.g. enable_liquid_solidification yes needs an
+// enable_cfd_coupling before or after it); called once after the last line.
+void finishDeck(ParseContext&);
 
 }  // namespace meltdem::io

@@ -58,6 +58,16 @@ Args::Args(ParseContext& ctx, const CommandLine& cl, int positional, std::vector
     const Token& t = toks[i];
     const KeySpec* s = t.kind == TokKind::Word ? spec(t.text) : nullptr;
     if (!s) {
+      // A value after a flag keyword (e.g. 'ranz_marshall yes'): the flag takes none.
+      if (i > 1 && toks[i - 1].kind == TokKind::Word) {
+        const KeySpec* prev = spec(toks[i - 1].text);
+        if (prev && prev->arity == 0) {
+          ctx_.error(at(t), quoted(prev->name) + " takes no value, got " + describe(t),
+                     "it is a flag: write '" + std::string(prev->name) + "' alone");
+          ++i;
+          continue;
+        }
+      }
       const bool looksLikeValue =
           t.kind != TokKind::Word || parseDecimal(t.text).status != NumStatus::NotANumber;
       if (keys_.empty()) {
@@ -86,7 +96,7 @@ Args::Args(ParseContext& ctx, const CommandLine& cl, int positional, std::vector
     ++i;
     const std::size_t want = s->arity < 0 ? n : static_cast<std::size_t>(s->arity);
     while (e.vals.size() < want && i < n && !isKey(i)) e.vals.push_back(i++);
-    e.valueMissing = e.vals.empty() || (s->arity > 0 && e.vals.size() < want);
+    e.valueMissing = s->arity != 0 && (e.vals.empty() || (s->arity > 0 && e.vals.size() < want));
     if (const Entry* first = find(s->name)) {
       ctx_.error(at(t), "keyword " + shown(t.text) + " given twice in " + quoted(command()),
                  "first given at " + at(toks[first->keyTok]).str());
@@ -141,6 +151,23 @@ bool Args::require(std::string_view key) {
     if (t == key) return false;
   const KeySpec* s = spec(key);
   ctx_.error(cmdLoc(), quoted(command()) + " is missing the required keyword " + quoted(key),
+             "add '" + std::string(key) + " " +
+                 (s && !s->expects.empty() ? std::string(s->expects) : std::string("VALUE")) +
+                 "'");
+  return false;
+}
+
+bool Args::mistyped(std::string_view key) const {
+  for (const auto& t : typoFor_)
+    if (t == key) return true;
+  return false;
+}
+
+bool Args::requireFor(std::string_view key, const Token& owner) {
+  if (has(key)) return true;
+  if (mistyped(key)) return false;
+  const KeySpec* s = spec(key);
+  ctx_.error(at(owner), quoted(owner.text) + " needs the keyword " + quoted(key),
              "add '" + std::string(key) + " " +
                  (s && !s->expects.empty() ? std::string(s->expects) : std::string("VALUE")) +
                  "'");

@@ -36,7 +36,7 @@ Range openOpen(double lo, double hi);    // (lo, hi)
 
 struct KeySpec {
   std::string_view name;
-  int arity = 1;  // value tokens; -1: every token up to the next keyword of the command
+  int arity = 1;  // value tokens; -1: every token up to the next keyword; 0: a flag
   std::string_view expects = {};  // for "missing value" hints: "a number > 0"
 };
 
@@ -59,6 +59,10 @@ class Args {
 
   // Reports "missing required keyword" at the command word when `key` is absent.
   bool require(std::string_view key);
+  // Same for a keyword that `owner` (a flag such as ranz_marshall) needs: reported at owner.
+  bool requireFor(std::string_view key, const Token& owner);
+  // True when an unknown keyword was taken to be a misspelling of `key` (already reported).
+  bool mistyped(std::string_view key) const;
   // Reports that `key` cannot be used here (e.g. `radius` for a block region).
   void notApplicable(std::string_view key, const std::string& context, const std::string& hint);
 

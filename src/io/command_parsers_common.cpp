@@ -25,6 +25,15 @@ void setupOnly(ParseContext& c, Args& a) {
             "move it above the first simulate (" + c.firstSimulate->str() + ")");
 }
 
+void noteParticles(ParseContext& c, Args& a) {
+  if (!c.firstParticles) c.firstParticles = ParseContext::Seen{a.command(), a.cmdLoc()};
+  noteGridFixed(c, a);
+}
+
+void noteGridFixed(ParseContext& c, Args& a) {
+  if (!c.gridFixed) c.gridFixed = ParseContext::Seen{a.command(), a.cmdLoc()};
+}
+
 int lookupMaterial(ParseContext& c, Args& a, const Token& t) {
   if (!needBefore(c, a, c.materials, "materials", "materials {NAME,...}")) return -1;
   if (auto it = c.materialIndex.find(t.text); it != c.materialIndex.end()) return it->second;

@@ -17,6 +17,10 @@ bool needBefore(ParseContext& c, Args& a, const std::optional<SourceLoc>& what,
 bool needDomain(ParseContext& c, Args& a);
 // Commands that fix the setup may not follow the first `simulate`.
 void setupOnly(ParseContext& c, Args& a);
+// Records the first command that places particles (insertion, create_particle,
+// read_particles) and/or the first that fixes the rank grid (those, read_restart, simulate).
+void noteParticles(ParseContext& c, Args& a);
+void noteGridFixed(ParseContext& c, Args& a);
 
 // Index of the material named by `t` (-1 if unknown; reported unless `materials` is missing,
 // which needBefore already reported).

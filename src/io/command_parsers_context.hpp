@@ -40,6 +40,15 @@ struct ParseContext {
   std::vector<cmd::Command>& out;
 
   std::optional<SourceLoc> domain, materials, firstSimulate, heat, melting;
+  std::optional<SourceLoc> processors, cfd, restart, readRestart;
+  // enable_liquid_solidification yes (at its keyword): needs enable_cfd_coupling anywhere.
+  std::optional<SourceLoc> liquidSolidification;
+  struct Seen {
+    std::string command;
+    SourceLoc loc;
+  };
+  std::optional<Seen> firstParticles;  // first insertion / create_particle / read_particles
+  std::optional<Seen> gridFixed;  // first of those, read_restart or simulate: no processors after
   bool timestepSeen = false;
   std::vector<std::string> materialNames;
   std::map<std::string, int, std::less<>> materialIndex;  // name -> position in materialNames

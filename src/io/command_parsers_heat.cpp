@@ -98,10 +98,10 @@ void parseEnableParticleMelting(ParseContext& c, const CommandLine& cl) {
   if (auto y = a.yesNo("disable_conduction")) m.disableConduction = *y;
   if (auto y = a.yesNo("enable_liquid_solidification")) {
     m.enableLiquidSolidification = *y;
-    if (*y)
-      c.error(a.at(*a.value("enable_liquid_solidification")),
-              "enable_liquid_solidification yes needs the enable_cfd_coupling command, which is not yet available",
-              "use 'enable_liquid_solidification no' (the default)");
+    // The fluid supplies the liquid; enable_cfd_coupling may come later, so this is
+    // checked at the end of the deck (finishDeck). A muted line reports nothing more.
+    if (*y && !c.liquidSolidification && !c.diags.muted())
+      c.liquidSolidification = a.at(*a.keyToken("enable_liquid_solidification"));
   }
   if (auto v = a.number("attenuate_solidification", positive())) m.attenuateSolidification = *v;
   if (!c.melting) c.melting = m.loc;

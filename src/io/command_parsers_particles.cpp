@@ -113,6 +113,7 @@ void parseInsertion(ParseContext& c, const CommandLine& cl) {
   cmd::Insertion ins;
   ins.loc = a.cmdLoc();
   needDomain(c, a);
+  noteParticles(c, a);
   for (const char* k : {"mode", "region", "particle_distribution", "target_particle_count"}) a.require(k);
   a.choice("mode", {"pack"});
   if (const Token* t = a.value("region")) {
@@ -164,6 +165,7 @@ void parseCreateParticle(ParseContext& c, const CommandLine& cl) {
   needDomain(c, a);
   a.require("template");
   a.require("position");
+  noteParticles(c, a);
   if (const Token* t = a.value("template")) {
     p.templateName = t->text;
     p.templateIndex = templateIndex(c, a, *t);
@@ -180,6 +182,7 @@ void parseReadParticles(ParseContext& c, const CommandLine& cl) {
   cmd::ReadParticles r;
   r.loc = a.cmdLoc();
   needDomain(c, a);
+  noteParticles(c, a);
   a.require("file");
   a.require("template");
   if (const Token* t = a.value("template")) {

@@ -95,6 +95,7 @@ void parseSimulate(ParseContext& c, const CommandLine& cl) {
   cmd::Simulate s;
   s.loc = a.cmdLoc();
   needDomain(c, a);
+  noteGridFixed(c, a);
   if (a.has("time") && a.has("time_steps")) {
     const Token* second = a.keyToken("time")->off > a.keyToken("time_steps")->off
                               ? a.keyToken("time") : a.keyToken("time_steps");

@@ -207,12 +207,77 @@ struct EnableParticleMelting {
   double attenuateSolidification = 1.0;
 };
 
+// processors Px Py Pz: the rank grid (product = number of MPI ranks, checked at run time).
+struct Processors {
+  SourceLoc loc;
+  std::array<int, 3> grid{1, 1, 1};
+};
+
+// balance every N [threshold T] [weight particles|contacts]
+struct Balance {
+  SourceLoc loc;
+  std::int64_t every = 0;   // steps
+  double threshold = 1.1;   // rebalance when max/mean work exceeds this
+  bool weightContacts = false;
+};
+
+// set particle_property temperature|heat_source VALUE [region NAME]
+enum class ParticleProperty { Temperature, HeatSource };
+struct SetParticleProperty {
+  SourceLoc loc;
+  ParticleProperty property = ParticleProperty::Temperature;
+  double value = 0;          // K, or W per particle
+  std::optional<std::string> region;
+};
+
+// enable_cfd_coupling [model builtin] fluid_temperature TF
+//   [heat_transfer_coefficient H | ranz_marshall fluid_conductivity KF fluid_viscosity MU
+//    fluid_density RHOF fluid_heat_capacity CF fluid_velocity (..)] [cell_size DX]
+//   [initial_liquid_mass M_PER_CELL] [cell_heat_capacity C_PER_CELL]
+enum class HeatTransferCoefficientModel { Constant, RanzMarshall };
+struct EnableCfdCoupling {
+  SourceLoc loc;
+  double fluidTemperature = 0;
+  HeatTransferCoefficientModel htcModel = HeatTransferCoefficientModel::Constant;
+  double heatTransferCoefficient = 0;  // W/(m^2 K), constant model
+  double fluidConductivity = 0, fluidViscosity = 0, fluidDensity = 0, fluidHeatCapacity = 0;
+  Vec3 fluidVelocity{0, 0, 0};
+  std::optional<double> cellSize;            // default: 4 largest particle diameters
+  double initialLiquidMass = 0;              // kg per cell
+  std::optional<double> cellHeatCapacity;    // J/K per cell: fluid temperature evolves; unset = held
+};
+
+// write_restart FILE.h5 (now); restart every_time T file NAME_%s.h5 [keep K];
+// read_restart FILE.h5 (resolved against the deck's folder); output_settings ...
+struct WriteRestart {
+  SourceLoc loc;
+  std::string file;
+};
+struct Restart {
+  SourceLoc loc;
+  double everyTime = 0;
+  std::string filePattern;  // contains %s (replaced by the step)
+  int keep = 2;
+};
+struct ReadRestart {
+  SourceLoc loc;
+  std::string file;
+};
+struct OutputSettings {
+  SourceLoc loc;
+  std::string folder;
+  bool writeParticles = true;
+  std::vector<std::string> particleProperties;  // registered field names (checked at run time)
+  std::optional<double> everyTime;
+};
+
 using Command =
     std::variant<SimulationDomain, BoundaryConditions, Materials, MaterialProperties,
                  MaterialInteractionProperties, ContactModel, SimulationTimestep, CheckTimestep,
                  NeighborSkin, Region, PrimitiveWall, ParticleTemplate, ParticleDistribution,
                  Insertion, CreateParticle, ReadParticles, EnableGravity,
                  WriteToTerminalTimestep, StatusStyle, Simulate, EnableHeatTransfer,
-                 EnableParticleMelting>;
+                 EnableParticleMelting, Processors, Balance, SetParticleProperty,
+                 EnableCfdCoupling, WriteRestart, Restart, ReadRestart, OutputSettings>;
 
 }  // namespace meltdem::cmd

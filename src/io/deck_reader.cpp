@@ -257,6 +257,7 @@ void DeckReader::handleCommand(const LogicalLine& line, const std::string& dir, 
 }
 
 void DeckReader::finish(const std::string& topName) {
+  finishDeck(ctx_);
   if (commandLines_ == 0 && diags_.empty())
     diags_.error(SourceLoc{topName, 1, 1}, "the deck " + shown(topName) + " is empty: it contains no commands",
                  "a deck needs at least simulation_domain, materials, ... and simulate");

@@ -32,7 +32,8 @@ void Comm::exchangeBytes(int sendRank, const std::vector<unsigned char>& out, in
                static_cast<int>(nIn), MPI_BYTE, orNull(recvRank), 12, comm_, MPI_STATUS_IGNORE);
 }
 
-MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, bool wrap) {
+MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, bool wrap,
+                           const std::function<void(int)>& beforeRemove) {
   MigrateResult result;
   store.clearGhosts();
   swaps_.clear();
@@ -63,6 +64,7 @@ MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, boo
       result.lostIds.push_back(store.id()[i]);
       result.lostPositions.push_back(x[i]);
       if (payload) payload->drop(store.id()[i]);
+      if (beforeRemove) beforeRemove(i);
       continue;
     }
     const int owner = decomp_.ownerOf(x[i]);

@@ -54,7 +54,8 @@ class Comm {
   const Decomposition& decomposition() const { return decomp_; }
   Decomposition& decomposition() { return decomp_; }
 
-  MigrateResult migrate(ParticleStore& store, MigrationPayload* payload, bool wrap = true);
+  MigrateResult migrate(ParticleStore& store, MigrationPayload* payload, bool wrap = true,
+                        const std::function<void(int)>& beforeRemove = {});
   void exchangeGhosts(ParticleStore& store, double cutoff);
   void updateGhosts(ParticleStore& store, const std::vector<FieldId>& fields);
   void reverseSum(ParticleStore& store, const std::vector<FieldId>& fields);

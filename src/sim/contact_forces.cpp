@@ -92,6 +92,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     out.torqueA = res.torqueA;
     out.torqueB = res.torqueB;
     out.contactRadius = res.contactRadius;
+    out.overlap = g.overlap;
     const double ratio = g.overlap / std::min(rad[a], rad[b]);
     const bool ownedA = a < nOwned, ownedB = b < nOwned;
     if (ratio > stats_.maxOverlapRatio) {
@@ -133,6 +134,7 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
   const std::size_t nw = walls_.size();
   wallHistory_.resize(static_cast<std::size_t>(nOwned) * nw, Vec3::Zero());
   wallTouch_.resize(static_cast<std::size_t>(nOwned) * nw, 0);
+  wallOverlap_.assign(static_cast<std::size_t>(nOwned) * nw, 0.0);
   const Vec3* x = store.x();
   const Vec3* v = store.v();
   const Vec3* w = store.omega();
@@ -144,10 +146,11 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
   Vec3* f = store.force();
   Vec3* t = store.torque();
   for (int i = 0; i < nOwned; ++i) {
-    if (fixed[i]) continue;
     for (std::size_t k = 0; k < nw; ++k) {
       const std::size_t h = static_cast<std::size_t>(i) * nw + k;
       const WallContact wc = contactWith(walls_[k], x[i], rad[i]);
+      wallOverlap_[h] = wc.overlap;  // fixed particles still touch (and conduct)
+      if (fixed[i]) continue;
       if (wc.overlap <= 0) {
         wallHistory_[h].setZero();
         wallTouch_[h] = 0;
@@ -184,6 +187,7 @@ void ContactForces::compute(ParticleStore& store, const NeighborList& list, doub
   stats_.wallForce.assign(walls_.size(), Vec3::Zero());
   (this->*pairFn_)(store, list, dt);
   if (!walls_.empty()) (this->*wallFn_)(store, dt);
+  else wallOverlap_.clear();
 }
 
 void ContactForces::save(const ParticleStore& store, const NeighborList& list,

@@ -38,8 +38,13 @@ class ContactForces {
   struct PairResult {
     Vec3 force{0, 0, 0}, torqueA{0, 0, 0}, torqueB{0, 0, 0};
     double contactRadius = 0;  // 0 when apart
+    double overlap = 0;        // 0 when apart
   };
   const std::vector<PairResult>& pairResults() const { return pairOut_; }
+  // Overlap of owned particle i with wall k at the last compute (<= 0: apart).
+  double wallOverlap(int i, int k) const {
+    return wallOverlap_[static_cast<std::size_t>(i) * walls_.size() + static_cast<std::size_t>(k)];
+  }
 
  private:
   template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
@@ -58,6 +63,7 @@ class ContactForces {
   std::vector<PairResult> pairOut_;
   std::vector<Vec3> wallHistory_;  // [owned index * nwalls + wall]
   std::vector<char> wallTouch_;
+  std::vector<double> wallOverlap_;
   ContactStats stats_;
 };
 

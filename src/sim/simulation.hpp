@@ -22,6 +22,7 @@
 #include "parallel/comm.hpp"
 #include "particles/particle_store.hpp"
 #include "sim/contact_forces.hpp"
+#include "sim/heat_transfer.hpp"
 #include "sim/material_table.hpp"
 #include "sim/region.hpp"
 #include "sim/summary.hpp"
@@ -59,8 +60,13 @@ class Simulation {
   // Sum over ranks of a per-owned-particle quantity.
   double globalSum(double local) const;
   const ContactForces* contacts() const { return contacts_.get(); }
+  const HeatTransfer* heat() const { return heat_.get(); }
+  // Heat books over all ranks (collective; zeros without heat transfer).
+  HeatBooks heatBooks() const;
   const NeighborList& neighborList() const { return list_; }
   std::int64_t rebuildCount() const { return rebuilds_; }
+  // max / mean of the particles per rank (collective).
+  double imbalance() const;
   std::int64_t globalCount() const;
   // Force wall `k` exerts on the particles at the last force evaluation, summed over ranks.
   Vec3 wallForce(int k) const;
@@ -69,6 +75,7 @@ class Simulation {
   // Command handlers (simulation_setup.cpp).
   void apply(const cmd::Command& c);
   void ensureDomain(const SourceLoc& loc);
+  [[noreturn]] static void notYet(const SourceLoc& loc, const std::string& what, const std::string& lands);
   void addParticle(const Vec3& x, const Vec3& v, const Vec3& w, double r, int material,
                    bool fixed, std::int64_t id);
   std::int64_t nextId();
@@ -76,15 +83,20 @@ class Simulation {
   void createParticle(const cmd::CreateParticle& c);
   void readParticles(const cmd::ReadParticles& c);
   void simulate(const cmd::Simulate& c);
+  void enableHeat(const cmd::EnableHeatTransfer& c);
+  void setProperty(const cmd::SetParticleProperty& c);
 
   // Step loop (simulation_run.cpp).
   void prepareRun(const SourceLoc& loc);
   void checkTimestep(const SourceLoc& loc);
+  void validateStatusColumns();
   // scheduled: triggered by the skin (wraps periodic coordinates, restarts the displacement
   // clock). Otherwise a silent rebuild that leaves every particle's bits and the rebuild
   // schedule untouched, so runs split by simulate commands or restarts stay bitwise equal.
   void rebuild(bool scheduled);
   void invalidateList();
+  // Moves the cut planes to even out the work when it is unbalanced beyond the threshold.
+  void balanceLoad();
   void computeForces();
   void runSteps(std::int64_t n);
   void writeThermo(bool force);
@@ -111,10 +123,13 @@ class Simulation {
   std::vector<PrimitiveWall> walls_;
   std::vector<cmd::ParticleTemplate> templates_;
   std::vector<cmd::ParticleDistribution> distributions_;
+  std::optional<cmd::Processors> processors_;
+  std::optional<cmd::Balance> balance_;
   Vec3 gravity_{0, 0, 0};
   double logInterval_ = 0;
   std::vector<std::string> statusColumns_{"time", "step", "particles", "ke", "max_overlap_ratio",
                                           "wall_s", "steps_per_s"};
+  SourceLoc statusLoc_;
   bool started_ = false;  // a simulate command has run
   bool wallsChanged_ = false;
   bool forcesValid_ = false;  // force/torque belong to the current state
@@ -127,6 +142,8 @@ class Simulation {
   ContactHistoryStore history_;
   std::unique_ptr<MaterialTable> materials_;
   std::unique_ptr<ContactForces> contacts_;
+  std::unique_ptr<HeatTransfer> heat_;
+  std::optional<cmd::EnableCfdCoupling> cfd_;
   FieldId fXRef_ = -1;  // positions at the last scheduled rebuild (decides the next one)
   double cutoff_ = 0;
   double skinUsed_ = 0;

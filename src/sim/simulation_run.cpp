@@ -8,6 +8,7 @@
 
 #include "contact/timestep_limits.hpp"
 #include "core/errors.hpp"
+#include "parallel/load_balance.hpp"
 #include "sim/simulation.hpp"
 
 namespace meltdem {
@@ -95,6 +96,7 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   skinUsed_ = skin_ ? *skin_ : (rmax > 0 ? 0.5 * rmax : 1e-3);
   if (!started_) {
     checkTimestep(loc);
+    validateStatusColumns();
     if (opts_.writeFiles && rank_ == 0) {
       thermoCsv_ = std::make_unique<std::ofstream>(std::filesystem::path(opts_.outDir) / "thermo.csv");
       std::string header;
@@ -111,6 +113,16 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   MPI_Allreduce(&valid, &all, 1, MPI_INT, MPI_MIN, mpi_);
   if (!all) computeForces();
   forcesValid_ = true;
+  if (heat_) {
+    heat_->updateConductances(store_, *comm_, list_, *contacts_, *materials_);
+    const double lim = heat_->stabilityLimit();
+    if (lim < 1e300)
+      log_.info("thermal time-step limit " + fmt(lim) + " s (min C / sum H over the contacts now): the time step is " +
+                fmt(dt_ / lim, 3) + " of it" + (dt_ > 0.5 * lim ? "; heat transfer sub-cycles " + std::to_string(static_cast<long long>(std::ceil(dt_ / (0.5 * lim)))) + " times per step" : ""));
+    else
+      log_.info("thermal time-step limit: none yet (no conducting contacts)");
+  }
+  if (balance_) balanceLoad();
 }
 
 void Simulation::checkTimestep(const SourceLoc& loc) {
@@ -173,7 +185,9 @@ void Simulation::invalidateList() {
 
 void Simulation::rebuild(bool scheduled) {
   invalidateList();
-  const MigrateResult lost = comm_->migrate(store_, &history_, scheduled);
+  const MigrateResult lost = comm_->migrate(store_, &history_, scheduled, [&](int i) {
+    if (heat_) heat_->bookRemoval(store_, i);
+  });
   // Lost particles are reported by id; NaN positions are failures, not losses.
   bool nanLost = false;
   std::string msg;
@@ -213,6 +227,59 @@ void Simulation::rebuild(bool scheduled) {
   ++rebuilds_;
 }
 
+HeatBooks Simulation::heatBooks() const { return heat_ ? heat_->books(mpi_, store_) : HeatBooks{}; }
+
+void Simulation::validateStatusColumns() {
+  static const char* kHeat[] = {"thermal_energy", "mean_temperature", "min_temperature", "max_temperature", "heat_in", "energy_error"};
+  for (const auto& col : statusColumns_) {
+    if (col.rfind("id_", 0) != 0) continue;
+    const auto dot = col.find('.');
+    const std::string id = col.substr(3, dot == std::string::npos ? std::string::npos : dot - 3);
+    const std::string member = dot == std::string::npos ? "" : col.substr(dot + 1);
+    if (!heat_ || id != heat_->id())
+      throw InputError(statusLoc_, "status_style column '" + col + "' names no enable_heat_transfer id",
+                       heat_ ? "the heat transfer id is '" + heat_->id() + "'" : "add enable_heat_transfer ... id " + id);
+    bool known = false;
+    for (const char* m : kHeat) known = known || member == m;
+    if (!known)
+      throw InputError(statusLoc_, "status_style column '" + col + "' is not available in this build",
+                       "melting values (molten_mass, ...) land with particle melting");
+  }
+  // The CSV log carries the heat books whenever heat transfer is on.
+  if (heat_)
+    for (const char* m : kHeat) {
+      const std::string col = "id_" + heat_->id() + "." + m;
+      if (std::find(statusColumns_.begin(), statusColumns_.end(), col) == statusColumns_.end()) statusColumns_.push_back(col);
+    }
+}
+
+double Simulation::imbalance() const { return imbalanceFactor(mpi_, store_.nOwned()); }
+
+void Simulation::balanceLoad() {
+  const int n = store_.nOwned();
+  std::vector<double> weight(static_cast<std::size_t>(n), 1.0);
+  if (balance_->weightContacts && listValid_)
+    for (int i = 0; i < n; ++i) weight[static_cast<std::size_t>(i)] = 1.0 + (list_.slotEnd(i) - list_.slotBegin(i));
+  double local = 0;
+  for (double w : weight) local += w;
+  const double before = imbalanceFactor(mpi_, local);
+  if (before <= balance_->threshold) return;
+  Decomposition& d = comm_->decomposition();
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> coord(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) coord[static_cast<std::size_t>(i)] = store_.x()[i][a];
+    d.setCuts(a, balancedCuts(mpi_, d, a, coord, weight, cutoff_ * (1 + 1e-9)));
+  }
+  rebuild(false);
+  const int n2 = store_.nOwned();
+  double local2 = 0;
+  for (int i = 0; i < n2; ++i)
+    local2 += balance_->weightContacts ? 1.0 + (list_.slotEnd(i) - list_.slotBegin(i)) : 1.0;
+  const double after = imbalanceFactor(mpi_, local2);
+  log_.info("step " + std::to_string(step_) + ": load balance " + fmt(before, 4) + " -> " + fmt(after, 4) + " (max/mean " +
+            (balance_->weightContacts ? "contacts+1" : "particles") + " per rank)");
+}
+
 void Simulation::computeForces() {
   contacts_->compute(store_, list_, dt_);
   const int n = store_.nOwned();
@@ -233,7 +300,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
   lastLogStep_ = step_;
   if (nextLogTime_ <= time_) writeThermo(true);
   const double halfDt = 0.5 * dt_;
-  const std::vector<FieldId> forward = {store_.fieldX(), store_.fieldV(), store_.fieldOmega()};
+  const std::vector<FieldId> forward = store_.registry().withFlag(kForward);
   for (std::int64_t k = 0; k < nSteps; ++k) {
     const int n = store_.nOwned();
     Vec3* x = store_.x();
@@ -288,6 +355,23 @@ void Simulation::runSteps(std::int64_t nSteps) {
     if (std::sqrt(global[0]) > 0.5 * skinUsed_) rebuild(true);
     else comm_->updateGhosts(store_, forward);
     computeForces();
+    if (heat_) {
+      const int subBefore = heat_->subSteps();
+      heat_->step(store_, *comm_, list_, *contacts_, *materials_, dt_);
+      const int hot = heat_->badParticle();
+      std::string msg;
+      if (hot >= 0) {
+        std::ostringstream os;
+        os << "particle " << store_.id()[hot] << " at (" << store_.x()[hot].transpose() << ") reached temperature "
+           << store_.col<double>(heat_->temperatureField())[hot] << " K at step " << step_ << " (plausible range 0 - "
+           << heat_->plausibleMaximum() << " K): the heat update became unstable or a heat source is far too strong";
+        msg = os.str();
+      }
+      failEverywhere(hot >= 0, msg);
+      if (heat_->subSteps() != subBefore && heat_->subSteps() > 1)
+        log_.info("step " + std::to_string(step_) + ": heat transfer sub-cycles " + std::to_string(heat_->subSteps()) +
+                  " times per step (thermal limit " + fmt(heat_->stabilityLimit()) + " s)");
+    }
     {
       const int n2 = store_.nOwned();
       Vec3* v2 = store_.v();
@@ -311,6 +395,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
         << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities";
       failEverywhere(true, s.str());
     }
+    if (balance_ && balance_->every > 0 && step_ % balance_->every == 0) balanceLoad();
     if (time_ + 1e-12 * dt_ >= nextLogTime_ || k + 1 == nSteps) writeThermo(k + 1 == nSteps);
     if (opts_.onStep) opts_.onStep(*this);
   }
@@ -334,6 +419,8 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
   MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, mpi_);
   double ov = contacts_ ? contacts_->stats().maxOverlapRatio : 0, gov = 0;
   MPI_Allreduce(&ov, &gov, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+  HeatBooks hb;
+  if (heat_) hb = heat_->books(mpi_, store_);
   const double wall = wall_.seconds();
   const double sps = wall > lastLogWall_ ? static_cast<double>(step_ - lastLogStep_) / (wall - lastLogWall_) : 0;
   std::vector<std::pair<std::string, double>> out;
@@ -346,6 +433,12 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
     else if (col == "max_overlap_ratio") val = gov;
     else if (col == "wall_s") val = wall;
     else if (col == "steps_per_s") val = sps;
+    else if (heat_ && col == "id_" + heat_->id() + ".thermal_energy") val = hb.thermalEnergy;
+    else if (heat_ && col == "id_" + heat_->id() + ".mean_temperature") val = hb.meanT;
+    else if (heat_ && col == "id_" + heat_->id() + ".min_temperature") val = hb.minT;
+    else if (heat_ && col == "id_" + heat_->id() + ".max_temperature") val = hb.maxT;
+    else if (heat_ && col == "id_" + heat_->id() + ".heat_in") val = hb.heatIn;
+    else if (heat_ && col == "id_" + heat_->id() + ".energy_error") val = hb.energyError();
     out.emplace_back(col, val);
   }
   return out;

@@ -101,31 +101,48 @@ void Simulation::apply(const cmd::Command& command) {
           [&](const cmd::EnableGravity& c) { gravity_ = c.direction.normalized() * c.magnitude; },
           [&](const cmd::WriteToTerminalTimestep& c) { logInterval_ = c.interval; },
           [&](const cmd::StatusStyle& c) {
-            for (const auto& col : c.columns)
-              if (col.rfind("id_", 0) == 0)
-                throw InputError(c.loc, "status_style column '" + col + "' needs heat transfer",
-                                 "heat transfer is not yet available in this build");
             statusColumns_ = c.columns;
+            statusLoc_ = c.loc;
           },
           [&](const cmd::Simulate& c) { simulate(c); },
-          [&](const cmd::EnableHeatTransfer& c) {
-            throw InputError(c.loc, "enable_heat_transfer is not yet available in this build",
-                             "heat transfer lands with issue 4; remove the command to run the "
-                             "mechanical part of the deck");
-          },
+          [&](const cmd::EnableHeatTransfer& c) { enableHeat(c); },
           [&](const cmd::EnableParticleMelting& c) {
             throw InputError(c.loc, "enable_particle_melting is not yet available in this build",
                              "particle melting lands with issue 5");
           },
+          [&](const cmd::Processors& c) { processors_ = c; },
+          [&](const cmd::Balance& c) { balance_ = c; },
+          [&](const cmd::SetParticleProperty& c) { setProperty(c); },
+          [&](const cmd::EnableCfdCoupling& c) {
+            if (!heat_) throw InputError(c.loc, "enable_cfd_coupling needs enable_heat_transfer before it");
+            cfd_ = c;
+            heat_->setFluid(c);
+          },
+          [&](const cmd::WriteRestart& c) { notYet(c.loc, "write_restart", "HDF5 checkpoints (issue 6)"); },
+          [&](const cmd::Restart& c) { notYet(c.loc, "restart", "HDF5 checkpoints (issue 6)"); },
+          [&](const cmd::ReadRestart& c) { notYet(c.loc, "read_restart", "HDF5 checkpoints (issue 6)"); },
+          [&](const cmd::OutputSettings& c) { notYet(c.loc, "output_settings", "HDF5 dumps (issue 6)"); },
       },
       command);
+}
+
+void Simulation::notYet(const SourceLoc& loc, const std::string& what, const std::string& lands) {
+  throw InputError(loc, what + " is not yet available in this build", "it lands with " + lands);
 }
 
 void Simulation::ensureDomain(const SourceLoc& loc) {
   if (comm_) return;
   if (!domain_) throw InputError(loc, "no simulation_domain before this command", "add simulation_domain low (..) high (..) first");
   const Vec3 ext = domain_->high - domain_->low;
-  const auto grid = Decomposition::chooseGrid(nranks_, ext);
+  auto grid = Decomposition::chooseGrid(nranks_, ext);
+  if (processors_) {
+    grid = processors_->grid;
+    if (grid[0] * grid[1] * grid[2] != nranks_)
+      throw InputError(processors_->loc,
+                       "processors " + std::to_string(grid[0]) + " " + std::to_string(grid[1]) + " " + std::to_string(grid[2]) +
+                           " needs " + std::to_string(grid[0] * grid[1] * grid[2]) + " MPI ranks, but this run has " + std::to_string(nranks_),
+                       "run with mpirun -np " + std::to_string(grid[0] * grid[1] * grid[2]) + ", or remove the processors command to let meltdem choose");
+  }
   comm_ = std::make_unique<Comm>(mpi_, Decomposition(domain_->low, domain_->high, periodic_, grid, rank_));
   std::ostringstream s;
   s << "domain " << vecStr(domain_->low) << " - " << vecStr(domain_->high) << ", " << nranks_
@@ -152,6 +169,31 @@ void Simulation::addParticle(const Vec3& x, const Vec3& v, const Vec3& w, double
   store_.mass()[i] = materialProps_[static_cast<std::size_t>(material)].density * 4.0 / 3.0 * M_PI * r * r * r;
   store_.material()[i] = material;
   store_.fixedFlag()[i] = fixed ? 1 : 0;
+  if (heat_) heat_->initParticle(store_, i);
+}
+
+void Simulation::enableHeat(const cmd::EnableHeatTransfer& c) {
+  if (heat_) throw InputError(c.loc, "enable_heat_transfer given twice", "keep one enable_heat_transfer command");
+  for (std::size_t m = 0; m < materialProps_.size(); ++m)
+    if (materialProps_[m].index < 0)
+      throw InputError(c.loc, "enable_heat_transfer before material_properties of material '" + materialNames_[m] + "'",
+                       "give every material its material_properties (with thermalConductivity and thermalCapacity) first");
+  invalidateList();
+  forcesValid_ = false;
+  heat_ = std::make_unique<HeatTransfer>(c, materialProps_, store_);
+}
+
+void Simulation::setProperty(const cmd::SetParticleProperty& c) {
+  if (!heat_) throw InputError(c.loc, "set particle_property needs enable_heat_transfer before it");
+  const Region* region = nullptr;
+  if (c.region)
+    for (const auto& r : regions_)
+      if (r.def.name == *c.region) region = &r;
+  for (int i = 0; i < store_.nOwned(); ++i) {
+    if (region && !region->contains(store_.x()[i])) continue;
+    if (c.property == cmd::ParticleProperty::Temperature) heat_->setTemperature(store_, i, c.value);
+    else heat_->setHeatSource(store_, i, c.value);
+  }
 }
 
 void Simulation::insert(const cmd::Insertion& c) {

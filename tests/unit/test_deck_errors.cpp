@@ -295,8 +295,8 @@ TEST(DeckErrors, MeltingRules) {
             {"'minimum_volume' or 'minimum_radius', not both", "mutually exclusive"});
   expectOne(heat + "enable_particle_melting disable_conduction yes\n", "deck.in:6:1",
             {"needs 'minimum_volume V' or 'minimum_radius R'", "mandatory"});
-  expectOne(heat + "enable_particle_melting minimum_radius 1e-3 enable_liquid_solidification yes\n", "deck.in:6:74",
-            {"enable_liquid_solidification yes needs the enable_cfd_coupling command, which is not yet available"});
+  expectOne(heat + "enable_particle_melting minimum_radius 1e-3 enable_liquid_solidification yes\n", "deck.in:6:45",
+            {"enable_liquid_solidification yes needs an enable_cfd_coupling command in the deck"});
   expectOne(heat + "enable_particle_melting minimum_radius 1e-3 attenuate_solidification 0\n", "deck.in:6:70",
             {"'attenuate_solidification' must be > 0"});
   expectOne(heat + "enable_particle_melting minimum_volume -1\n", "deck.in:6:40", {"'minimum_volume' must be > 0"});

@@ -1,0 +1,186 @@
+// Collective checkpoint writer (layout in io/checkpoint.hpp). Every rank makes the same
+// sequence of HDF5 calls; errors are agreed after each step so all ranks fail together.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+
+#include "build_info.hpp"
+#include "core/errors.hpp"
+#include "io/h5_checkpoint.hpp"
+
+namespace meltdem::io {
+
+namespace {
+
+std::string isoNowUtc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Rank 0's state on every rank: metadata (shapes, attributes) must be identical everywhere.
+CheckpointState broadcastState(MPI_Comm comm, const CheckpointState& in) {
+  h5::Bytes b;
+  if (h5::rankOf(comm) == 0) {
+    b.put(static_cast<std::int64_t>(in.reals.size()));
+    for (const auto& [k, v] : in.reals) b.put(k), b.put(v);
+    b.put(static_cast<std::int64_t>(in.ints.size()));
+    for (const auto& [k, v] : in.ints) b.put(k), b.put(v);
+    b.put(in.deck);
+  }
+  h5::bcast(comm, b.raw());
+  CheckpointState out;
+  for (std::int64_t n = b.getI(); n > 0; --n) {
+    std::string k = b.getS();
+    out.reals[k] = b.getV<double>();
+  }
+  for (std::int64_t n = b.getI(); n > 0; --n) {
+    std::string k = b.getS();
+    out.ints[k] = b.getV<std::int64_t>();
+  }
+  out.deck = b.getS();
+  return out;
+}
+
+// State names become HDF5 link names under /state; '/' would nest and "int" is the group
+// holding the integer entries.
+std::string badStateName(const CheckpointState& s) {
+  auto bad = [](const std::string& k) { return k.empty() || k.find('/') != std::string::npos; };
+  for (const auto& kv : s.reals)
+    if (bad(kv.first) || kv.first == "int") return kv.first;
+  for (const auto& kv : s.ints)
+    if (bad(kv.first)) return kv.first;
+  return {};
+}
+
+}  // namespace
+
+namespace detail {
+
+void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleStore& store,
+                         const std::vector<ContactRecord>& contacts, const CheckpointState& stateIn,
+                         const WriteOptions& opt) {
+  h5::silence();
+  const int rank = h5::rankOf(comm), nRanks = h5::sizeOf(comm);
+  const std::string tmp = path + ".tmp";
+  auto failure = [&](const std::string& why) {
+    return RuntimeFailure("cannot write checkpoint " + path + ": " + why);
+  };
+
+  if (auto e = checkSameOnAllRanks(comm, describeCheckpointFields(store), "checkpoint fields");
+      !e.empty())
+    throw failure(e);
+  const CheckpointState state = broadcastState(comm, stateIn);
+  if (auto k = badStateName(state); !k.empty())
+    throw failure("state entry name '" + k + "' is empty, contains '/' or is the reserved 'int'");
+  std::string created = isoNowUtc();
+  h5::bcast(comm, created);
+
+  const std::int64_t nLocal = store.nOwned(), nOff = h5::exscan(comm, nLocal),
+                     nAll = h5::allSum(comm, nLocal);
+  const auto mLocal = static_cast<std::int64_t>(contacts.size());
+  const std::int64_t mOff = h5::exscan(comm, mLocal), mAll = h5::allSum(comm, mLocal);
+
+  Lockstep ls(comm);
+  h5::Id file, dxpl;
+  ls.step([&] {
+    h5::Id fapl = h5::fileAccess(comm);
+    dxpl = h5::collectiveTransfer();
+    file = h5::Id(h5::checkId(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl),
+                              "cannot create " + tmp));
+  });
+  const bool createdTmp = ls.ok();
+
+  ls.step([&] {
+    h5::writeAttr(file, "format_version", kCheckpointFormatVersion);
+    h5::writeAttr(file, "meltdem_version", std::string(build::kVersion));
+    h5::writeAttr(file, "git_commit", std::string(build::kGitCommit));
+    h5::writeAttr(file, "units", std::string("SI"));
+    h5::writeAttr(file, "ranks", nRanks);
+    h5::writeAttr(file, "created", created);
+    h5::writeAttr(file, "particles", nAll);
+  });
+
+  auto group = [&](const char* name) {
+    return h5::Id(h5::checkId(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                              std::string("cannot create group ") + name));
+  };
+  // One dataset per step: a failed write (disk full) stops every rank at the same point.
+  auto dataset = [&](hid_t parent, const std::string& name, h5::Elem e, std::int64_t rows,
+                     int cols, int deflate, std::int64_t off, std::int64_t count,
+                     const void* data) {
+    ls.step([&] {
+      h5::Id d = h5::createDataset(parent, name, e, rows, cols, deflate);
+      if (rows > 0) h5::writeRows(d, e, off, count, cols, data, dxpl);
+    });
+  };
+
+  {
+    h5::Id g;
+    ls.step([&] { g = group("particles"); });
+    for (FieldId f : store.registry().withFlag(kCheckpoint)) {
+      const FieldInfo& fi = store.registry().info(f);
+      const auto e = fi.type == FieldType::Int64 ? h5::Elem::I64 : h5::Elem::F64;
+      dataset(g, fi.name, e, nAll, fi.width == 1 ? 0 : fi.width, opt.deflate, nOff, nLocal,
+              store.col<unsigned char>(f));
+    }
+  }
+  {
+    std::vector<std::int64_t> ids(contacts.size()), partners(contacts.size());
+    std::vector<double> hist(contacts.size() * 3);
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+      ids[k] = contacts[k].id;
+      partners[k] = contacts[k].partner;
+      for (int c = 0; c < 3; ++c) hist[3 * k + static_cast<std::size_t>(c)] = contacts[k].spring[c];
+    }
+    h5::Id g;
+    ls.step([&] { g = group("contacts"); });
+    dataset(g, "id_i", h5::Elem::I64, mAll, 0, opt.deflate, mOff, mLocal, ids.data());
+    dataset(g, "id_j", h5::Elem::I64, mAll, 0, opt.deflate, mOff, mLocal, partners.data());
+    dataset(g, "history", h5::Elem::F64, mAll, 3, opt.deflate, mOff, mLocal, hist.data());
+  }
+  {
+    // Small and identical everywhere: rank 0 writes, the others take part selecting nothing.
+    const std::int64_t mine = rank == 0 ? 1 : 0;
+    h5::Id g, gi;
+    ls.step([&] {
+      g = group("state");
+      gi = group("state/int");
+    });
+    for (const auto& [k, v] : state.reals) {
+      const auto n = static_cast<std::int64_t>(v.size());
+      dataset(g, k, h5::Elem::F64, n, 0, 0, 0, mine * n, v.data());
+    }
+    for (const auto& [k, v] : state.ints) {
+      const auto n = static_cast<std::int64_t>(v.size());
+      dataset(gi, k, h5::Elem::I64, n, 0, 0, 0, mine * n, v.data());
+    }
+    ls.step([&] { h5::writeStringDataset(file, "deck", state.deck, rank == 0, dxpl); });
+  }
+  // Closing flushes metadata, so it is where a full disk often shows up: check it.
+  ls.step([&] { h5::checkOk(H5Fclose(file.release()), "cannot close " + tmp); });
+  file.reset();  // after a failed step: still collective, every rank reaches it
+
+  if (!ls.ok()) {
+    if (rank == 0 && createdTmp) std::remove(tmp.c_str());
+    throw failure(ls.error());
+  }
+  MPI_Barrier(comm);
+  std::string renameErr;
+  if (rank == 0 && std::rename(tmp.c_str(), path.c_str()) != 0)
+    renameErr = "cannot rename " + tmp + " to " + path + ": " + std::strerror(errno);
+  if (auto e = h5::agree(comm, renameErr.empty(), renameErr); !e.empty()) throw failure(e);
+}
+
+}  // namespace detail
+
+void writeCheckpoint(MPI_Comm comm, const std::string& path, const ParticleStore& store,
+                     const std::vector<ContactRecord>& contacts, const CheckpointState& state) {
+  detail::writeCheckpointWith(comm, path, store, contacts, state, detail::WriteOptions{});
+}
+
+}  // namespace meltdem::io

@@ -1,0 +1,35 @@
+#pragma once
+// Particle dumps for ParaView: one HDF5 file per output step (written collectively, like a
+// checkpoint but without the .tmp dance) holding /x (N x 3), /id (N) and the requested
+// per-particle fields (N or N x width, float64 or int64) at the file's root, with root
+// attributes time, step and particles; plus an XDMF index DIR/particles.xdmf (a temporal
+// collection of Polyvertex grids) rewritten after every dump, via a temporary name and a
+// rename, so it always lists every dump so far.
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+#include "particles/particle_store.hpp"
+
+namespace meltdem::io {
+
+struct DumpRecord {
+  std::string file;  // relative to the dump folder
+  double time = 0;
+  std::int64_t step = 0;
+  std::int64_t particles = 0;
+  std::vector<std::pair<std::string, int>> fields;  // name, width: "id" then the requested
+  std::vector<std::string> intFields;                // those of `fields` stored as int64
+};
+
+// Collective. Writes DIR/particles_<step>.h5 (DIR is created if missing) with "x", "id" and
+// `fields` (names of registered fields; an unknown name throws std::invalid_argument on every
+// rank) and returns its record, which it also appends to `history`. Then rank 0 rewrites
+// DIR/particles.xdmf listing all of `history`. Throws RuntimeFailure on every rank when a
+// file cannot be written.
+DumpRecord writeDump(MPI_Comm comm, const std::string& dir, std::int64_t step, double time,
+                     const ParticleStore& store, const std::vector<std::string>& fields,
+                     std::vector<DumpRecord>& history);
+
+}  // namespace meltdem::io

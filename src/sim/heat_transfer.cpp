@@ -1,0 +1,285 @@
+#include "sim/heat_transfer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/errors.hpp"
+#include "thermal/conductance.hpp"
+#include "thermal/convection.hpp"
+#include "thermal/uniform_model.hpp"
+
+namespace meltdem {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double effectiveModulus(double Ea, double va, double Eb, double vb) {
+  return 1.0 / ((1 - va * va) / Ea + (1 - vb * vb) / Eb);
+}
+}  // namespace
+
+HeatTransfer::HeatTransfer(const cmd::EnableHeatTransfer& cfg,
+                           const std::vector<cmd::MaterialProperties>& materials, ParticleStore& store)
+    : cfg_(cfg) {
+  std::vector<Diagnostic> missing;
+  const std::size_t n = materials.size();
+  for (const auto& m : materials) {
+    if (!m.thermalConductivity)
+      missing.push_back({cfg.loc, "material '" + m.name + "' has no thermalConductivity, which heat transfer needs",
+                         "add thermalConductivity K (W/(m K)) to material_properties " + m.name + " at " + m.loc.str()});
+    if (!m.thermalCapacity)
+      missing.push_back({cfg.loc, "material '" + m.name + "' has no thermalCapacity, which heat transfer needs",
+                         "add thermalCapacity C (J/(kg K)) to material_properties " + m.name + " at " + m.loc.str()});
+    if (cfg.areaCorrection && !m.youngsModulusOriginal)
+      missing.push_back({cfg.loc, "area_correction yes needs youngsModulusOriginal of material '" + m.name + "'",
+                         "add youngsModulusOriginal E (the real modulus, Pa) to material_properties " + m.name});
+    k_.push_back(m.thermalConductivity.value_or(0));
+    c_.push_back(m.thermalCapacity.value_or(0));
+    rho_.push_back(m.density);
+  }
+  if (!missing.empty()) throw InputError(missing);
+  areaFactor_.assign(n * n, 1.0);
+  if (cfg.areaCorrection)
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = 0; b < n; ++b) {
+        const auto& A = materials[a];
+        const auto& B = materials[b];
+        const double sim = effectiveModulus(A.youngsModulus, A.poissonsRatio, B.youngsModulus, B.poissonsRatio);
+        const double real = effectiveModulus(*A.youngsModulusOriginal, A.poissonsRatio, *B.youngsModulusOriginal, B.poissonsRatio);
+        areaFactor_[a * n + b] = std::cbrt(sim / real);
+      }
+  constexpr std::uint32_t kState = kMigrate | kCheckpoint;
+  // Contacts on other ranks read the (surface) temperature: it is forwarded to ghosts.
+  fT_ = store.addField({"temperature", FieldType::Double, 1, kState | kForward | kBorder});
+  fSource_ = store.addField({"heat_source", FieldType::Double, 1, kState});
+  if (shell()) fShell_ = store.addField({"shell_temperature", FieldType::Double, cfg_.numberOfShells, kState});
+  for (int i = 0; i < store.nOwned(); ++i) initParticle(store, i);
+}
+
+double HeatTransfer::capacity(const ParticleStore& s, int i) const {
+  return s.mass()[i] * c_[static_cast<std::size_t>(s.material()[i])];
+}
+
+thermal::ShellParams HeatTransfer::shellParams(const ParticleStore& s, int i) const {
+  const auto m = static_cast<std::size_t>(s.material()[i]);
+  return {cfg_.numberOfShells, s.radius()[i], k_[m], rho_[m], c_[m]};
+}
+
+double HeatTransfer::outerCapacity(const ParticleStore& s, int i) const {
+  if (!shell()) return capacity(s, i);
+  const thermal::ShellParams p = shellParams(s, i);
+  return p.rho * p.c * thermal::shellCellVolume(p, p.n - 1);
+}
+
+double HeatTransfer::particleEnergy(const ParticleStore& s, int i) const {
+  if (!shell()) return capacity(s, i) * s.col<double>(fT_)[i];
+  const thermal::ShellParams p = shellParams(s, i);
+  return thermal::shellThermalEnergy(p, s.col<double>(fShell_) + static_cast<std::size_t>(i) * p.n, p.n);
+}
+
+void HeatTransfer::initParticle(ParticleStore& s, int i) {
+  s.col<double>(fT_)[i] = cfg_.initialParticleTemperature;
+  if (shell())
+    std::fill_n(s.col<double>(fShell_) + static_cast<std::size_t>(i) * cfg_.numberOfShells, cfg_.numberOfShells,
+                cfg_.initialParticleTemperature);
+  referenceLocal_ += particleEnergy(s, i);
+}
+
+void HeatTransfer::setTemperature(ParticleStore& s, int i, double T) {
+  const double before = particleEnergy(s, i);
+  s.col<double>(fT_)[i] = T;
+  if (shell()) std::fill_n(s.col<double>(fShell_) + static_cast<std::size_t>(i) * cfg_.numberOfShells, cfg_.numberOfShells, T);
+  referenceLocal_ += particleEnergy(s, i) - before;
+}
+
+void HeatTransfer::setHeatSource(ParticleStore& s, int i, double watts) { s.col<double>(fSource_)[i] = watts; }
+
+void HeatTransfer::bookRemoval(const ParticleStore& s, int i) { referenceLocal_ -= particleEnergy(s, i); }
+
+double HeatTransfer::convectionHA(const ParticleStore& s, int i) const {
+  if (!fluid_) return 0;
+  const double r = s.radius()[i];
+  const double area = 4 * M_PI * r * r;
+  if (fluid_->htcModel == cmd::HeatTransferCoefficientModel::Constant) return fluid_->heatTransferCoefficient * area;
+  const double slip = (fluid_->fluidVelocity - s.v()[i]).norm();
+  return thermal::htcRanzMarshall(fluid_->fluidConductivity, fluid_->fluidViscosity, fluid_->fluidDensity,
+                                  fluid_->fluidHeatCapacity, slip, 2 * r) * area;
+}
+
+void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list, const ContactForces& contacts,
+                                const MaterialTable& mats) {
+  const auto& pairs = list.pairs();
+  const auto& res = contacts.pairResults();
+  const std::size_t nm = k_.size();
+  pairH_.assign(pairs.size(), 0.0);
+  const std::int64_t* mat = s.material();
+  const double* r = s.radius();
+  const bool liggghts = cfg_.conductionModel == cmd::ConductionModel::Liggghts;
+  if (particleConduction_)
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      if (res[p].overlap <= 0) continue;
+      const auto ma = static_cast<std::size_t>(mat[pairs[p].a]), mb = static_cast<std::size_t>(mat[pairs[p].b]);
+      if (liggghts) {
+        pairH_[p] = thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[pairs[p].a], r[pairs[p].b], res[p].overlap));
+      } else {
+        // areaFactor_ = (E*_sim / E*_real)^(1/3): the contact radius of the real material.
+        pairH_[p] = thermal::conductanceBatchelor(k_[ma], k_[mb], res[p].contactRadius * areaFactor_[ma * nm + mb]);
+      }
+    }
+  const auto& walls = contacts.walls();
+  const int n = s.nOwned();
+  wallT_.assign(walls.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].temperature) wallT_[w] = *walls[w].temperature;
+  wallH_.assign(static_cast<std::size_t>(n) * walls.size(), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (std::isnan(wallT_[w])) continue;
+      const double d = contacts.wallOverlap(i, static_cast<int>(w));
+      if (d <= 0) continue;
+      const auto m = static_cast<std::size_t>(mat[i]);
+      const auto mw = static_cast<std::size_t>(walls[w].material);
+      // The wall is a half space of the particle's own conductivity (DESIGN.md §4).
+      const double H = liggghts ? thermal::conductanceLiggghts(k_[m], k_[m], thermal::overlapLensAreaWall(r[i], d))
+                                : thermal::conductanceBatchelor(k_[m], k_[m], std::sqrt(r[i] * d) * areaFactor_[m * nm + mw]);
+      wallH_[static_cast<std::size_t>(i) * walls.size() + w] = H;
+    }
+  (void)mats;
+}
+
+void HeatTransfer::heatRates(ParticleStore& s, const NeighborList& list) {
+  const int n = s.nOwned();
+  const auto& pairs = list.pairs();
+  const auto& slots = list.slots();
+  const double* T = s.col<double>(fT_);
+  const double* src = s.col<double>(fSource_);
+  const std::size_t nw = wallT_.size();
+  q_.assign(static_cast<std::size_t>(n), 0.0);
+  ext_.assign(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    double q = 0;
+    for (int k = list.slotBegin(i); k < list.slotEnd(i); ++k) {
+      const PairSlot& sl = slots[static_cast<std::size_t>(k)];
+      const double H = pairH_[static_cast<std::size_t>(sl.pair)];
+      if (H == 0) continue;
+      const auto& p = pairs[static_cast<std::size_t>(sl.pair)];
+      const int other = sl.sign > 0 ? p.b : p.a;
+      q += H * (T[other] - T[i]);
+    }
+    double wallQ = 0;
+    for (std::size_t w = 0; w < nw; ++w) {
+      const double H = wallH_[static_cast<std::size_t>(i) * nw + w];
+      if (H > 0) wallQ += H * (wallT_[w] - T[i]);
+    }
+    ext_[static_cast<std::size_t>(i)] = wallQ + src[i];
+    q_[static_cast<std::size_t>(i)] = q + ext_[static_cast<std::size_t>(i)];
+  }
+}
+
+void HeatTransfer::step(ParticleStore& s, Comm& comm, const NeighborList& list, const ContactForces& contacts,
+                        const MaterialTable& mats, double dt) {
+  updateConductances(s, comm, list, contacts, mats);
+  integrate(s, comm, list, dt);
+}
+
+void HeatTransfer::updateConductances(const ParticleStore& s, Comm& comm, const NeighborList& list,
+                                      const ContactForces& contacts, const MaterialTable& mats) {
+  conductances(s, list, contacts, mats);
+  const int n = s.nOwned();
+  const std::size_t nw = wallT_.size();
+  // Explicit limit of this step's conductance network; half of it keeps the decay monotone.
+  sumH_.assign(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int k = list.slotBegin(i); k < list.slotEnd(i); ++k)
+      sumH_[static_cast<std::size_t>(i)] += pairH_[static_cast<std::size_t>(list.slots()[static_cast<std::size_t>(k)].pair)];
+  double limit = kInf;
+  for (int i = 0; i < n; ++i) {
+    double h = sumH_[static_cast<std::size_t>(i)];
+    for (std::size_t w = 0; w < nw; ++w) h += wallH_[static_cast<std::size_t>(i) * nw + w];
+    if (h > 0) limit = std::min(limit, outerCapacity(s, i) / h);
+    if (shell() && cfg_.shellSolver == cmd::ShellSolver::Explicit) {
+      const thermal::ShellParams p = shellParams(s, i);
+      limit = std::min(limit, thermal::shellExplicitStabilityLimit(p, convectionHA(s, i), p.n));
+    }
+  }
+  double glimit = kInf;
+  MPI_Allreduce(&limit, &glimit, 1, MPI_DOUBLE, MPI_MIN, comm.mpi());
+  lastLimit_ = glimit;
+}
+
+void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& list, double dt) {
+  const int n = s.nOwned();
+  const double safe = 0.5 * lastLimit_;
+  const int nsub = safe < dt ? static_cast<int>(std::ceil(dt / safe)) : 1;
+  if (nsub > 100000)
+    throw RuntimeFailure("heat transfer would need " + std::to_string(nsub) + " sub-steps per time step (thermal limit " +
+                         std::to_string(lastLimit_) + " s): reduce simulation_timestep, use the implicit shell solver, or soften the contacts");
+  lastSubSteps_ = nsub;
+  const double h = dt / nsub;
+  const std::vector<FieldId> tField{fT_};
+  double* T = s.col<double>(fT_);
+  const double Tf = fluid_ ? fluid_->fluidTemperature : 0.0;
+  if (shell()) work_.resize(static_cast<std::size_t>(3 * cfg_.numberOfShells));
+  for (int sub = 0; sub < nsub; ++sub) {
+    if (sub > 0) comm.updateGhosts(s, tField);
+    heatRates(s, list);
+    T = s.col<double>(fT_);
+    for (int i = 0; i < n; ++i) {
+      const double q = q_[static_cast<std::size_t>(i)];
+      const double hA = convectionHA(s, i);
+      double conv = 0;
+      if (!shell()) {
+        const thermal::UniformStep u = thermal::uniformStep(capacity(s, i), T[i], q, hA, Tf, h);
+        T[i] = u.T;
+        conv = u.convectiveHeat;
+      } else {
+        const thermal::ShellParams p = shellParams(s, i);
+        double* cells = s.col<double>(fShell_) + static_cast<std::size_t>(i) * p.n;
+        if (cfg_.shellSolver == cmd::ShellSolver::Implicit) thermal::shellStepImplicit(p, cells, p.n, q, hA, Tf, h, work_.data(), &conv);
+        else thermal::shellStepExplicit(p, cells, p.n, q, hA, Tf, h, work_.data(), &conv);
+        T[i] = thermal::shellSurfaceTemperature(p, cells, p.n, q, hA, Tf);
+      }
+      heatInLocal_ += h * ext_[static_cast<std::size_t>(i)] + conv;
+    }
+  }
+  // Plausibility: a temperature that is not finite, negative or absurd stops the run.
+  bad_ = -1;
+  const double tmax = plausibleMaximum();
+  for (int i = 0; i < n && bad_ < 0; ++i)
+    if (!(T[i] >= 0 && T[i] <= tmax)) bad_ = i;
+}
+
+double HeatTransfer::plausibleMaximum() const {
+  return cfg_.maximumParticleTemperature ? 10 * *cfg_.maximumParticleTemperature : 1e5;
+}
+
+HeatBooks HeatTransfer::books(MPI_Comm comm, const ParticleStore& s) const {
+  const int n = s.nOwned();
+  const double* T = s.col<double>(fT_);
+  double local[4] = {0, heatInLocal_, referenceLocal_, 0};
+  double mn = kInf, mx = -kInf;
+  for (int i = 0; i < n; ++i) {
+    local[0] += particleEnergy(s, i);
+    local[3] += T[i];
+    mn = std::min(mn, T[i]);
+    mx = std::max(mx, T[i]);
+  }
+  double g[4];
+  MPI_Allreduce(local, g, 4, MPI_DOUBLE, MPI_SUM, comm);
+  double gmn = kInf, gmx = -kInf;
+  MPI_Allreduce(&mn, &gmn, 1, MPI_DOUBLE, MPI_MIN, comm);
+  MPI_Allreduce(&mx, &gmx, 1, MPI_DOUBLE, MPI_MAX, comm);
+  int cnt = n, gcnt = 0;
+  MPI_Allreduce(&cnt, &gcnt, 1, MPI_INT, MPI_SUM, comm);
+  HeatBooks b;
+  b.thermalEnergy = g[0];
+  b.heatIn = g[1];
+  b.reference = g[2];
+  b.meanT = gcnt > 0 ? g[3] / gcnt : 0;
+  b.minT = gcnt > 0 ? gmn : 0;
+  b.maxT = gcnt > 0 ? gmx : 0;
+  return b;
+}
+
+}  // namespace meltdem

@@ -1,0 +1,105 @@
+#pragma once
+// HeatTransfer: the engine side of enable_heat_transfer. It registers the thermal fields
+// (only when a deck enables heat, so a mechanical scene has none), computes conduction
+// through the contacts found by ContactForces and through walls held at a temperature,
+// convection to the builtin fluid, heat sources, and advances the internal model
+// (uniform or shell; src/thermal holds the pure physics). Heat rates on a particle are summed
+// in the same fixed slot order as forces, so temperatures are bitwise rank-count independent.
+//
+// Sub-cycling: conduction between particles is explicit. When the step exceeds half the
+// network's stability limit (min C/sum H over particles, C the lumped or outer-shell
+// capacity), the heat update runs in n equal sub-steps with fixed conductances, ghost
+// temperatures refreshed between them; n is a global decision.
+//
+// Energy books (J, this rank's share; reduced for output):
+//   thermal energy  = sum m c T (uniform) or sum rho c V_k T_k (shell)
+//   heat_in         = integral of walls + fluid + sources
+//   reference       = thermal energy when heat was enabled + energy of particles added
+//                     later + changes imposed by `set temperature` - energy of particles lost
+//   energy_error    = (thermal energy - reference - heat_in) / reference
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/commands.hpp"
+#include "neighbor/neighbor_list.hpp"
+#include "parallel/comm.hpp"
+#include "sim/contact_forces.hpp"
+#include "sim/material_table.hpp"
+#include "thermal/shell_model.hpp"
+
+namespace meltdem {
+
+struct HeatBooks {
+  double thermalEnergy = 0, heatIn = 0, reference = 0;
+  double meanT = 0, minT = 0, maxT = 0;
+  double energyError() const { return reference != 0 ? (thermalEnergy - reference - heatIn) / reference : 0; }
+};
+
+class HeatTransfer {
+ public:
+  // Throws InputError (at the enable_heat_transfer line) when a material lacks a thermal
+  // property the model needs.
+  HeatTransfer(const cmd::EnableHeatTransfer& cfg, const std::vector<cmd::MaterialProperties>& materials,
+               ParticleStore& store);
+
+  const std::string& id() const { return cfg_.id; }
+  bool shell() const { return cfg_.internalModel == cmd::InternalTemperatureModel::Shell; }
+  void setFluid(const cmd::EnableCfdCoupling& fluid) { fluid_ = fluid; }
+  void disableParticleConduction() { particleConduction_ = false; }
+
+  // A new owned particle i starts at the initial temperature (booked into the reference).
+  void initParticle(ParticleStore& store, int i);
+  // `set particle_property temperature|heat_source` on owned particle i.
+  void setTemperature(ParticleStore& store, int i, double T);
+  void setHeatSource(ParticleStore& store, int i, double watts);
+  // A particle leaves the run (fixed boundary): its energy leaves the reference.
+  void bookRemoval(const ParticleStore& store, int i);
+
+  // One step of heat transfer after the contact forces of this step (collective):
+  // updateConductances (from this step's contacts, and the global stability limit), then
+  // integrate (sub-cycled when the step exceeds half the limit).
+  void step(ParticleStore& store, Comm& comm, const NeighborList& list, const ContactForces& contacts,
+            const MaterialTable& mats, double dt);
+  void updateConductances(const ParticleStore& store, Comm& comm, const NeighborList& list,
+                          const ContactForces& contacts, const MaterialTable& mats);
+  void integrate(ParticleStore& store, Comm& comm, const NeighborList& list, double dt);
+
+  // Explicit conduction limit of the current contacts (global min, s; +inf without contacts).
+  double stabilityLimit() const { return lastLimit_; }
+  int subSteps() const { return lastSubSteps_; }
+  // Books and temperature statistics over all ranks (collective).
+  HeatBooks books(MPI_Comm comm, const ParticleStore& store) const;
+  // The first non-finite, negative or implausible temperature on this rank (-1: none).
+  int badParticle() const { return bad_; }
+  double plausibleMaximum() const;
+  FieldId temperatureField() const { return fT_; }
+
+ private:
+  double capacity(const ParticleStore& store, int i) const;         // m c
+  double outerCapacity(const ParticleStore& store, int i) const;    // of the cell contacts heat
+  double particleEnergy(const ParticleStore& store, int i) const;
+  thermal::ShellParams shellParams(const ParticleStore& store, int i) const;
+  double convectionHA(const ParticleStore& store, int i) const;
+  void conductances(const ParticleStore& store, const NeighborList& list, const ContactForces& contacts,
+                    const MaterialTable& mats);
+  void heatRates(ParticleStore& store, const NeighborList& list);
+
+  cmd::EnableHeatTransfer cfg_;
+  std::optional<cmd::EnableCfdCoupling> fluid_;
+  bool particleConduction_ = true;
+  std::vector<double> k_, c_, rho_;  // per material
+  std::vector<double> areaFactor_;   // per material pair: (E*_sim / E*_real)^(1/3)
+  FieldId fT_ = -1, fSource_ = -1, fShell_ = -1;
+  std::vector<double> pairH_;                       // per neighbour pair (W/K)
+  std::vector<double> wallH_;                       // per owned particle x wall
+  std::vector<double> wallT_;                       // per wall (NaN: adiabatic)
+  std::vector<double> sumH_, q_, ext_;              // per owned particle (ext: walls + source)
+  std::vector<double> work_;
+  double heatInLocal_ = 0, referenceLocal_ = 0;
+  double lastLimit_ = 1e300;
+  int lastSubSteps_ = 1;
+  int bad_ = -1;
+};
+
+}  // namespace meltdem

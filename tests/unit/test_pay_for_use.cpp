@@ -1,0 +1,51 @@
+// A scene pays only for what it uses (DESIGN.md §3): without enable_heat_transfer no
+// thermal field exists in the FieldRegistry and no heat module runs; with it, the fields
+// appear, travel to ghosts (temperature is forwarded) and are checkpointed.
+#include <gtest/gtest.h>
+
+#include "support/deck_runner.hpp"
+
+using namespace meltdem;
+
+namespace {
+std::string deck(const std::string& heat) {
+  return "simulation_domain low (0,0,0) high (0.01,0.01,0.01)\n"
+         "materials {m}\n"
+         "material_properties m density 2500 youngsModulus 5e6 poissonsRatio 0.25 coefficientRestitution 0.5 "
+         "coefficientFriction 0.5 thermalConductivity 1 thermalCapacity 800\n" +
+         heat +
+         "particle_template id b material m radius 0.001\n"
+         "create_particle template b position (0.005,0.005,0.005)\n"
+         "simulation_timestep 1e-5\n"
+         "simulate time_steps 10\n";
+}
+}  // namespace
+
+TEST(PayForUse, MechanicalSceneHasNoThermalField) {
+  auto sim = testsupport::runDeck(deck(""));
+  const FieldRegistry& reg = sim->particles().registry();
+  for (const char* f : {"temperature", "heat_source", "shell_temperature"}) EXPECT_FALSE(reg.contains(f)) << f;
+  EXPECT_EQ(sim->heat(), nullptr);
+  EXPECT_TRUE(reg.contains("x"));
+}
+
+TEST(PayForUse, HeatTransferRegistersItsFields) {
+  auto sim = testsupport::runDeck(deck("enable_heat_transfer initial_particle_temperature 273.15 "
+                                       "internal_temperature_model shell number_of_shells 5\n"));
+  const FieldRegistry& reg = sim->particles().registry();
+  ASSERT_TRUE(reg.contains("temperature"));
+  const FieldInfo& t = reg.info(reg.find("temperature"));
+  EXPECT_TRUE(t.has(kForward));
+  EXPECT_TRUE(t.has(kCheckpoint));
+  ASSERT_TRUE(reg.contains("shell_temperature"));
+  EXPECT_EQ(reg.info(reg.find("shell_temperature")).width, 5);
+  EXPECT_NE(sim->heat(), nullptr);
+}
+
+// The seed's line runs as written (uniform model, defaults for the rest).
+TEST(PayForUse, SeedHeatLineRuns) {
+  auto sim = testsupport::runDeck(deck("enable_heat_transfer initial_particle_temperature 273.15\n"));
+  const auto& p = sim->particles();
+  EXPECT_EQ(p.col<double>(p.registry().find("temperature"))[0], 273.15);
+  EXPECT_FALSE(p.registry().contains("shell_temperature"));
+}
