@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -15,6 +16,8 @@
 
 #include "build_info.hpp"
 #include "core/errors.hpp"
+#include "core/interrupt.hpp"
+#include "io/checkpoint.hpp"
 #include "io/deck.hpp"
 #include "sim/simulation.hpp"
 
@@ -61,6 +64,55 @@ int runDeck(const std::string& deck, const std::string& out, const std::vector<s
   return 0;
 }
 
+int resume(const std::string& checkpoint, const std::string& out, std::optional<std::int64_t> steps,
+           std::optional<double> untilTime, bool quiet) {
+  const meltdem::io::CheckpointInfo info = meltdem::io::inspectCheckpoint(checkpoint);
+  std::string text = info.deck, baseDir;
+  if (text.rfind("# deck_dir ", 0) == 0) {
+    const auto nl = text.find('\n');
+    baseDir = text.substr(11, nl == std::string::npos ? std::string::npos : nl - 11);
+  }
+  meltdem::io::Deck parsed = meltdem::io::parseDeckString(text, checkpoint + ":deck", baseDir, {});
+  parsed.path = checkpoint;
+  meltdem::RunOptions opts;
+  opts.outDir = out;
+  opts.quiet = quiet;
+  opts.progressLine = isatty(fileno(stdout)) && !std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_RANK");
+  opts.resumeFrom = checkpoint;
+  opts.resumeSteps = steps;
+  opts.resumeUntilTime = untilTime;
+  meltdem::Simulation sim(MPI_COMM_WORLD, std::move(parsed), opts);
+  sim.run();
+  if (rankOf() == 0 && !quiet) {
+    const auto& s = sim.summary();
+    std::printf("done: step %lld, time %.9g, %lld particles, checksum %s\n", static_cast<long long>(s.step), s.time,
+                static_cast<long long>(s.particles), s.checksum.c_str());
+  }
+  return 0;
+}
+
+int info(const std::string& checkpoint) {
+  const meltdem::io::CheckpointInfo i = meltdem::io::inspectCheckpoint(checkpoint);
+  if (rankOf() != 0) return 0;
+  auto real = [&](const char* k) { const auto it = i.reals.find(k); return it == i.reals.end() || it->second.empty() ? 0.0 : it->second[0]; };
+  auto integer = [&](const char* k) { const auto it = i.ints.find(k); return it == i.ints.end() || it->second.empty() ? 0LL : static_cast<long long>(it->second[0]); };
+  std::printf("%s\n  format version %d, written by meltdem %s (git %s) on %d rank(s) at %s, units %s\n", checkpoint.c_str(),
+              i.formatVersion, i.meltdemVersion.c_str(), i.gitCommit.c_str(), i.ranks, i.created.c_str(), i.units.c_str());
+  std::printf("  step %lld, time %.9g s, %lld particles, %lld contact histories\n", integer("step"), real("time"),
+              static_cast<long long>(i.particles), static_cast<long long>(i.contacts));
+  std::string modules = "mechanics";
+  for (const auto& f : i.fields)
+    if (f.rfind("temperature", 0) == 0) modules += ", heat transfer";
+  for (const auto& f : i.fields)
+    if (f.rfind("initial_radius", 0) == 0) modules += ", melting";
+  std::printf("  modules: %s\n  fields:", modules.c_str());
+  for (const auto& f : i.fields) std::printf(" %s;", f.c_str());
+  std::printf("\n");
+  if (i.reals.count("heat_in")) std::printf("  heat in %.9g J\n", real("heat_in"));
+  if (i.reals.count("molten_mass")) std::printf("  molten mass %.9g kg\n", real("molten_mass"));
+  return 0;
+}
+
 int checkDeck(const std::string& deck, const std::vector<std::string>& vars) {
   const meltdem::io::Deck parsed = meltdem::io::parseDeckFile(deck, deckOptions(vars));
   if (rankOf() == 0) std::printf("%s: ok (%zu commands)\n", deck.c_str(), parsed.commands.size());
@@ -85,6 +137,7 @@ int version() {
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
+  meltdem::installInterruptHandler();
   CLI::App app{"meltdem: MPI-parallel soft-sphere DEM with heat transfer and particle melting"};
   app.require_subcommand(1);
   std::string deck, out = ".";
@@ -103,6 +156,19 @@ int main(int argc, char** argv) {
 
   auto* ver = app.add_subcommand("version", "print version, git commit, MPI and HDF5 versions");
 
+  std::string checkpoint;
+  std::optional<std::int64_t> resumeSteps;
+  std::optional<double> untilTime;
+  auto* res = app.add_subcommand("resume", "continue a run from a checkpoint, with the deck stored in it");
+  res->add_option("checkpoint", checkpoint, "the checkpoint file (.h5)")->required();
+  auto* optSteps = res->add_option("--steps", resumeSteps, "run this many more steps, then stop");
+  res->add_option("--until-time", untilTime, "run until this simulated time (s), then stop")->excludes(optSteps);
+  res->add_option("--out", out, "folder for logs, dumps and checkpoints (default: current folder)");
+  res->add_flag("--quiet", quiet, "print only warnings and errors");
+
+  auto* inf = app.add_subcommand("info", "print what a checkpoint holds, run nothing");
+  inf->add_option("checkpoint", checkpoint, "the checkpoint file (.h5)")->required();
+
   int rc = 0;
   try {
     app.parse(argc, argv);
@@ -116,6 +182,8 @@ int main(int argc, char** argv) {
     if (*run) rc = runDeck(deck, out, vars, quiet);
     else if (*check) rc = checkDeck(deck, vars);
     else if (*ver) rc = version();
+    else if (*res) rc = resume(checkpoint, out, resumeSteps, untilTime, quiet);
+    else if (*inf) rc = info(checkpoint);
   } catch (const meltdem::InputError& e) {
     printError(e.what());
     rc = 1;

@@ -128,7 +128,9 @@ CheckpointRead readCheckpoint(MPI_Comm comm, const std::string& path, ParticleSt
   read("/contacts/id_i", h5::Elem::I64, mAll, mLo, mCount, 0, ids.data());
   read("/contacts/id_j", h5::Elem::I64, mAll, mLo, mCount, 0, partners.data());
   read("/contacts/history", h5::Elem::F64, mAll, mLo, mCount, 3, hist.data());
-  ls.step([&] { h5::checkOk(H5Fclose(file.release()), "cannot close file"); });
+  ls.step([&] {
+    if (auto e = h5::closeFile(file); !e.empty()) throw h5::Error(e);
+  });
   file.reset();
 
   if (!ls.ok()) {

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+
+#include <sys/statvfs.h>
 
 #include "build_info.hpp"
 #include "core/errors.hpp"
@@ -57,6 +60,20 @@ std::string badStateName(const CheckpointState& s) {
   return {};
 }
 
+// "" when the folder of `file` has room for `bytes` plus metadata slack.
+std::string spaceProblem(const std::string& file, double bytes) {
+  std::string folder = std::filesystem::path(file).parent_path().string();
+  if (folder.empty()) folder = ".";
+  struct statvfs fs {};
+  if (statvfs(folder.c_str(), &fs) != 0) return {};  // let the create report it
+  const double need = bytes + (1 << 20);
+  const double avail = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+  if (avail >= need) return {};
+  return "not enough free space in " + folder + ": the checkpoint needs about " +
+         std::to_string(static_cast<long long>(need / 1e6)) + " MB, " +
+         std::to_string(static_cast<long long>(avail / 1e6)) + " MB are free";
+}
+
 }  // namespace
 
 namespace detail {
@@ -85,6 +102,19 @@ void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleS
   const auto mLocal = static_cast<std::int64_t>(contacts.size());
   const std::int64_t mOff = h5::exscan(comm, mLocal), mAll = h5::allSum(comm, mLocal);
 
+  // A full disk is best caught before the file exists: HDF5 cannot always close a file
+  // whose metadata it failed to write (h5::closeFile). Quotas and races still get through.
+  std::string spaceErr;
+  if (rank == 0) {
+    double bytes = static_cast<double>(nAll) *
+                       static_cast<double>(store.packedBytes(store.registry().withFlag(kCheckpoint))) +
+                   40.0 * static_cast<double>(mAll) + static_cast<double>(state.deck.size());
+    for (const auto& kv : state.reals) bytes += 8.0 * static_cast<double>(kv.second.size());
+    for (const auto& kv : state.ints) bytes += 8.0 * static_cast<double>(kv.second.size());
+    spaceErr = spaceProblem(tmp, bytes);
+  }
+  if (auto e = h5::agree(comm, spaceErr.empty(), spaceErr); !e.empty()) throw failure(e);
+
   Lockstep ls(comm);
   h5::Id file, dxpl;
   ls.step([&] {
@@ -95,6 +125,29 @@ void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleS
   });
   const bool createdTmp = ls.ok();
 
+  // Phase 1, metadata only: attributes, groups and every dataset (space allocated early, as
+  // parallel HDF5 does), then a flush. Phase 2 writes raw data into that space, which dirties
+  // no metadata, so a disk filling up during phase 2 leaves a file that still closes cleanly
+  // (see h5::closeFile for why that matters).
+  struct Pending {
+    h5::Id dset;
+    h5::Elem elem;
+    std::int64_t rows, off, count;
+    int cols;
+    const void* data;
+  };
+  std::vector<Pending> pending;
+  h5::Id deck;
+  std::vector<std::int64_t> ids(contacts.size()), partners(contacts.size());
+  std::vector<double> hist(contacts.size() * 3);
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    ids[k] = contacts[k].id;
+    partners[k] = contacts[k].partner;
+    for (int c = 0; c < 3; ++c) hist[3 * k + static_cast<std::size_t>(c)] = contacts[k].spring[c];
+  }
+  // State is small and identical everywhere: rank 0 writes it, the others select nothing.
+  const std::int64_t mine = rank == 0 ? 1 : 0;
+
   ls.step([&] {
     h5::writeAttr(file, "format_version", kCheckpointFormatVersion);
     h5::writeAttr(file, "meltdem_version", std::string(build::kVersion));
@@ -103,66 +156,53 @@ void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleS
     h5::writeAttr(file, "ranks", nRanks);
     h5::writeAttr(file, "created", created);
     h5::writeAttr(file, "particles", nAll);
-  });
-
-  auto group = [&](const char* name) {
-    return h5::Id(h5::checkId(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                              std::string("cannot create group ") + name));
-  };
-  // One dataset per step: a failed write (disk full) stops every rank at the same point.
-  auto dataset = [&](hid_t parent, const std::string& name, h5::Elem e, std::int64_t rows,
-                     int cols, int deflate, std::int64_t off, std::int64_t count,
-                     const void* data) {
-    ls.step([&] {
-      h5::Id d = h5::createDataset(parent, name, e, rows, cols, deflate);
-      if (rows > 0) h5::writeRows(d, e, off, count, cols, data, dxpl);
-    });
-  };
-
-  {
-    h5::Id g;
-    ls.step([&] { g = group("particles"); });
+    auto group = [&](const char* name) {
+      return h5::Id(h5::checkId(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                                std::string("cannot create group ") + name));
+    };
+    auto add = [&](hid_t parent, const std::string& name, h5::Elem e, std::int64_t rows,
+                   int cols, int deflate, std::int64_t off, std::int64_t count, const void* data) {
+      pending.push_back({h5::createDataset(parent, name, e, rows, cols, deflate), e, rows, off,
+                         count, cols, data});
+    };
+    h5::Id gp = group("particles"), gc = group("contacts"), gs = group("state"),
+           gi = group("state/int");
     for (FieldId f : store.registry().withFlag(kCheckpoint)) {
       const FieldInfo& fi = store.registry().info(f);
       const auto e = fi.type == FieldType::Int64 ? h5::Elem::I64 : h5::Elem::F64;
-      dataset(g, fi.name, e, nAll, fi.width == 1 ? 0 : fi.width, opt.deflate, nOff, nLocal,
-              store.col<unsigned char>(f));
+      add(gp, fi.name, e, nAll, fi.width == 1 ? 0 : fi.width, opt.deflate, nOff, nLocal,
+          store.col<unsigned char>(f));
     }
-  }
-  {
-    std::vector<std::int64_t> ids(contacts.size()), partners(contacts.size());
-    std::vector<double> hist(contacts.size() * 3);
-    for (std::size_t k = 0; k < contacts.size(); ++k) {
-      ids[k] = contacts[k].id;
-      partners[k] = contacts[k].partner;
-      for (int c = 0; c < 3; ++c) hist[3 * k + static_cast<std::size_t>(c)] = contacts[k].spring[c];
-    }
-    h5::Id g;
-    ls.step([&] { g = group("contacts"); });
-    dataset(g, "id_i", h5::Elem::I64, mAll, 0, opt.deflate, mOff, mLocal, ids.data());
-    dataset(g, "id_j", h5::Elem::I64, mAll, 0, opt.deflate, mOff, mLocal, partners.data());
-    dataset(g, "history", h5::Elem::F64, mAll, 3, opt.deflate, mOff, mLocal, hist.data());
-  }
-  {
-    // Small and identical everywhere: rank 0 writes, the others take part selecting nothing.
-    const std::int64_t mine = rank == 0 ? 1 : 0;
-    h5::Id g, gi;
-    ls.step([&] {
-      g = group("state");
-      gi = group("state/int");
-    });
+    add(gc, "id_i", h5::Elem::I64, mAll, 0, opt.deflate, mOff, mLocal, ids.data());
+    add(gc, "id_j", h5::Elem::I64, mAll, 0, opt.deflate, mOff, mLocal, partners.data());
+    add(gc, "history", h5::Elem::F64, mAll, 3, opt.deflate, mOff, mLocal, hist.data());
     for (const auto& [k, v] : state.reals) {
       const auto n = static_cast<std::int64_t>(v.size());
-      dataset(g, k, h5::Elem::F64, n, 0, 0, 0, mine * n, v.data());
+      add(gs, k, h5::Elem::F64, n, 0, 0, 0, mine * n, v.data());
     }
     for (const auto& [k, v] : state.ints) {
       const auto n = static_cast<std::int64_t>(v.size());
-      dataset(gi, k, h5::Elem::I64, n, 0, 0, 0, mine * n, v.data());
+      add(gi, k, h5::Elem::I64, n, 0, 0, 0, mine * n, v.data());
     }
-    ls.step([&] { h5::writeStringDataset(file, "deck", state.deck, rank == 0, dxpl); });
-  }
-  // Closing flushes metadata, so it is where a full disk often shows up: check it.
-  ls.step([&] { h5::checkOk(H5Fclose(file.release()), "cannot close " + tmp); });
+    deck = h5::createStringDataset(file, "deck", state.deck.size());
+  });
+  ls.step([&] { h5::checkOk(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush " + tmp); });
+
+  // Phase 2: one step per dataset, so a failed write stops every rank at the same point.
+  int written = 0;
+  for (const Pending& p : pending)
+    ls.step([&] {
+      if (p.rows > 0) h5::writeRows(p.dset, p.elem, p.off, p.count, p.cols, p.data, dxpl);
+      if (++written == opt.failAfterWrite && rank == nRanks - 1)
+        throw h5::Error("injected write failure");
+    });
+  ls.step([&] { h5::writeString(deck, state.deck, rank == 0, dxpl); });
+  pending.clear();
+  deck.reset();
+  // Closing still writes the superblock and trims the file: check it too.
+  ls.step([&] {
+    if (auto e = h5::closeFile(file); !e.empty()) throw h5::Error(e);
+  });
   file.reset();  // after a failed step: still collective, every rank reaches it
 
   if (!ls.ok()) {

@@ -14,6 +14,8 @@ namespace meltdem::io {
 
 namespace {
 
+h5::Elem elem(const FieldInfo& fi) { return fi.type == FieldType::Int64 ? h5::Elem::I64 : h5::Elem::F64; }
+
 // Rank 0 only: the index goes to a temporary name first so ParaView never reads half of it.
 std::string writeIndex(const std::string& dir, const std::vector<DumpRecord>& history) {
   const std::string path = dir + "/particles.xdmf", tmp = path + ".tmp";
@@ -79,17 +81,29 @@ DumpRecord writeDump(MPI_Comm comm, const std::string& dir, std::int64_t step, d
     h5::writeAttr(file, "step", step);
     h5::writeAttr(file, "particles", rec.particles);
   });
-  for (FieldId f : ids) {
-    const FieldInfo& fi = reg.info(f);
-    const auto e = fi.type == FieldType::Int64 ? h5::Elem::I64 : h5::Elem::F64;
-    const int cols = fi.width == 1 ? 0 : fi.width;
+  // Metadata first, flushed, then raw data only, as in checkpoint_write.cpp: a disk that
+  // fills during the data writes still leaves a file HDF5 can close.
+  std::vector<h5::Id> dsets;
+  ls.step([&] {
+    for (FieldId f : ids) {
+      const FieldInfo& fi = reg.info(f);
+      dsets.push_back(h5::createDataset(file, fi.name, elem(fi), rec.particles,
+                                        fi.width == 1 ? 0 : fi.width, h5::kDeflateLevel));
+    }
+    h5::checkOk(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush file");
+  });
+  for (std::size_t k = 0; k < ids.size() && ls.ok(); ++k) {
+    const FieldInfo& fi = reg.info(ids[k]);
     ls.step([&] {
-      h5::Id d = h5::createDataset(file, fi.name, e, rec.particles, cols, h5::kDeflateLevel);
       if (rec.particles > 0)
-        h5::writeRows(d, e, off, nLocal, cols, store.col<unsigned char>(f), dxpl);
+        h5::writeRows(dsets[k], elem(fi), off, nLocal, fi.width == 1 ? 0 : fi.width,
+                      store.col<unsigned char>(ids[k]), dxpl);
     });
   }
-  ls.step([&] { h5::checkOk(H5Fclose(file.release()), "cannot close file"); });
+  dsets.clear();
+  ls.step([&] {
+    if (auto e = h5::closeFile(file); !e.empty()) throw h5::Error(e);
+  });
   file.reset();
   if (!ls.ok()) throw failure(ls.error());
 

@@ -13,6 +13,9 @@ namespace meltdem::io::detail {
 
 struct WriteOptions {
   int deflate = h5::kDeflateLevel;
+  // Tests: the last rank reports a failure after the n-th raw-data write (0 = never), to
+  // exercise the all-ranks failure path without a full disk.
+  int failAfterWrite = 0;
 };
 void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleStore& store,
                          const std::vector<ContactRecord>& contacts, const CheckpointState& state,

@@ -30,7 +30,7 @@ void fail(const std::string& what) { throw Error(what + " (HDF5: " + lastReason(
 void Id::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_FILE: closeFile(*this); return;
     case H5I_GROUP: H5Gclose(id_); break;
     case H5I_DATASET: H5Dclose(id_); break;
     case H5I_DATASPACE: H5Sclose(id_); break;
@@ -41,6 +41,15 @@ void Id::reset() {
   }
   H5Eclear2(H5E_DEFAULT);
   id_ = -1;
+}
+
+std::string closeFile(Id& file) {
+  const hid_t f = file.release();
+  if (f < 0) return {};
+  if (H5Fclose(f) >= 0) return {};
+  std::string why = "cannot close file (HDF5: " + lastReason() + ")";
+  H5Eclear2(H5E_DEFAULT);
+  return why;
 }
 
 Id fileAccess(MPI_Comm comm) {
@@ -203,20 +212,22 @@ bool readAttr(hid_t obj, const char* name, std::string& value) {
   return true;
 }
 
-void writeStringDataset(hid_t parent, const char* name, const std::string& text, bool writer,
-                        hid_t dxpl) {
-  Id t = stringType(text.size());
+Id createStringDataset(hid_t parent, const char* name, std::size_t length) {
+  Id t = stringType(length);
   Id space(checkId(H5Screate(H5S_SCALAR), "H5Screate"));
-  Id d(checkId(H5Dcreate2(parent, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-               std::string("cannot create dataset ") + name));
+  return Id(checkId(H5Dcreate2(parent, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                    std::string("cannot create dataset ") + name));
+}
+
+void writeString(hid_t dset, const std::string& text, bool writer, hid_t dxpl) {
+  Id t(checkId(H5Dget_type(dset), "H5Dget_type"));
   Id mem(checkId(H5Screate(H5S_SCALAR), "H5Screate"));
   Id file(checkId(H5Screate(H5S_SCALAR), "H5Screate"));
   if (!writer) {
     checkOk(H5Sselect_none(mem), "H5Sselect_none");
     checkOk(H5Sselect_none(file), "H5Sselect_none");
   }
-  checkOk(H5Dwrite(d, t, mem, file, dxpl, text.c_str()),
-          std::string("cannot write dataset ") + name);
+  checkOk(H5Dwrite(dset, t, mem, file, dxpl, text.c_str()), "cannot write string dataset");
 }
 
 std::string readStringDataset(hid_t dset) { return readString(dset, false, "string dataset"); }

@@ -73,6 +73,12 @@ class Id {
   hid_t id_ = -1;
 };
 
+// Collective for a parallel file: closes it; returns "" or what went wrong. HDF5 1.10 frees
+// the file even when the flush inside the close fails but keeps the identifier, which its
+// shutdown at MPI_Finalize then closes again and crashes on; so the writers flush metadata
+// before writing raw data, leaving nothing that needs new disk space at close.
+std::string closeFile(Id& file);
+
 // Property lists.
 Id fileAccess(MPI_Comm comm);  // mpio driver on comm (collective metadata writes)
 Id serialAccess();             // default driver, no file locking (read-only inspection)
@@ -104,9 +110,10 @@ void writeAttr(hid_t obj, const char* name, const std::string& value);
 bool readAttr(hid_t obj, const char* name, std::int64_t& value);
 bool readAttr(hid_t obj, const char* name, std::string& value);
 
-// Fixed-length string dataset (scalar), written by `writer` only (others select none).
-void writeStringDataset(hid_t parent, const char* name, const std::string& text, bool writer,
-                        hid_t dxpl);
+// Fixed-length string dataset (scalar) for `length` characters; written by `writer` only
+// (the others take part in the collective write selecting nothing).
+Id createStringDataset(hid_t parent, const char* name, std::size_t length);
+void writeString(hid_t dset, const std::string& text, bool writer, hid_t dxpl);
 std::string readStringDataset(hid_t dset);
 
 // Names of the links in a group, in name order.

@@ -74,6 +74,14 @@ class HeatTransfer {
   int badParticle() const { return bad_; }
   double plausibleMaximum() const;
   FieldId temperatureField() const { return fT_; }
+  // This rank's share of the books (checkpoints store the global sums; a restart gives
+  // them all to rank 0).
+  double heatInLocal() const { return heatInLocal_; }
+  double referenceLocal() const { return referenceLocal_; }
+  void setBooks(double heatIn, double reference) {
+    heatInLocal_ = heatIn;
+    referenceLocal_ = reference;
+  }
 
  private:
   double capacity(const ParticleStore& store, int i) const;         // m c

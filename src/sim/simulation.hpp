@@ -26,6 +26,7 @@
 #include "sim/material_table.hpp"
 #include "sim/region.hpp"
 #include "sim/summary.hpp"
+#include "io/dump.hpp"
 
 namespace meltdem {
 
@@ -38,6 +39,10 @@ struct RunOptions {
   bool progressLine = false;  // rewrite one terminal line (\r) instead of printing lines
   // Called on every rank after every completed step (tests and probes observe the run).
   std::function<void(const Simulation&)> onStep;
+  // meltdem resume: continue from this checkpoint (the deck is the one stored in it).
+  std::string resumeFrom;
+  std::optional<std::int64_t> resumeSteps;   // run this many steps, then stop
+  std::optional<double> resumeUntilTime;      // or run until this time, then stop
 };
 
 class Simulation {
@@ -83,6 +88,12 @@ class Simulation {
   void createParticle(const cmd::CreateParticle& c);
   void readParticles(const cmd::ReadParticles& c);
   void simulate(const cmd::Simulate& c);
+  // Checkpoints and dumps (simulation_checkpoint.cpp).
+  void writeRestart(const std::string& path);
+  void loadRestart(const std::string& path, const SourceLoc& loc);
+  void periodicOutputs();
+  std::string outPath(const std::string& file) const;
+  static bool isSetupCommand(const cmd::Command& c);
   void enableHeat(const cmd::EnableHeatTransfer& c);
   void setProperty(const cmd::SetParticleProperty& c);
 
@@ -163,6 +174,18 @@ class Simulation {
   double runStartWall_ = 0;
   std::unique_ptr<std::ofstream> thermoCsv_;
   Summary summary_;
+
+  // Checkpoint, resume and dump state.
+  std::size_t commandIndex_ = 0;          // deck command being executed
+  std::int64_t stepsLeftInCommand_ = 0;   // of the simulate being executed
+  bool inSimulate_ = false;
+  std::optional<std::int64_t> stopAtStep_;
+  std::optional<cmd::Restart> restartCfg_;
+  double nextRestartTime_ = 0;
+  std::vector<std::string> restartFiles_;
+  std::optional<cmd::OutputSettings> outputCfg_;
+  double nextDumpTime_ = 0;
+  std::vector<io::DumpRecord> dumps_;
 };
 
 }  // namespace meltdem

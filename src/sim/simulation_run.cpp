@@ -8,6 +8,7 @@
 
 #include "contact/timestep_limits.hpp"
 #include "core/errors.hpp"
+#include "core/interrupt.hpp"
 #include "parallel/load_balance.hpp"
 #include "sim/simulation.hpp"
 
@@ -291,6 +292,9 @@ void Simulation::computeForces() {
 }
 
 void Simulation::runSteps(std::int64_t nSteps) {
+  if (stopAtStep_) nSteps = std::max<std::int64_t>(0, std::min(nSteps, *stopAtStep_ - step_));
+  inSimulate_ = true;
+  stepsLeftInCommand_ = nSteps;
   const WallTimer runTimer;
   const std::int64_t firstStep = step_;
   runStartStep_ = step_;
@@ -302,6 +306,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
   const double halfDt = 0.5 * dt_;
   const std::vector<FieldId> forward = store_.registry().withFlag(kForward);
   for (std::int64_t k = 0; k < nSteps; ++k) {
+    stepsLeftInCommand_ = nSteps - k - 1;
     const int n = store_.nOwned();
     Vec3* x = store_.x();
     Vec3* v = store_.v();
@@ -323,8 +328,8 @@ void Simulation::runSteps(std::int64_t nSteps) {
       if (!(d2 <= 1e300)) bad = i;
       maxDisp2 = std::max(maxDisp2, d2);
     }
-    double local[2] = {maxDisp2, bad >= 0 ? 1.0 : 0.0}, global[2];
-    MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_MAX, mpi_);
+    double local[3] = {maxDisp2, bad >= 0 ? 1.0 : 0.0, interruptRequested() ? 1.0 : 0.0}, global[3];
+    MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_MAX, mpi_);
     ++step_;
     time_ += dt_;
     if (global[1] > 0) {
@@ -396,9 +401,19 @@ void Simulation::runSteps(std::int64_t nSteps) {
       failEverywhere(true, s.str());
     }
     if (balance_ && balance_->every > 0 && step_ % balance_->every == 0) balanceLoad();
+    periodicOutputs();
     if (time_ + 1e-12 * dt_ >= nextLogTime_ || k + 1 == nSteps) writeThermo(k + 1 == nSteps);
     if (opts_.onStep) opts_.onStep(*this);
+    if (global[2] > 0) {
+      // A signal arrived (on some rank) during this step: keep the state, then stop.
+      const std::string path = outPath("interrupted_" + std::to_string(step_) + ".h5");
+      writeRestart(path);
+      inSimulate_ = false;
+      throw RuntimeFailure("interrupted by a signal at step " + std::to_string(step_) + "; checkpoint written to " + path +
+                           "; continue with: meltdem resume " + path);
+    }
   }
+  inSimulate_ = false;
   RunRecord rec;
   rec.steps = step_ - firstStep;
   rec.wallSeconds = runTimer.seconds();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "io/checkpoint.hpp"
 #include "sim/insertion.hpp"
 #include "sim/simulation.hpp"
 
@@ -46,7 +47,52 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
 Simulation::~Simulation() = default;
 
 void Simulation::run() {
-  for (const cmd::Command& c : deck_.commands) apply(c);
+  // meltdem resume: replay the stored deck's setup up to the command that was running,
+  // load the checkpoint there, finish that command, then go on with the deck.
+  std::optional<std::size_t> resumeAt;
+  bool resumeInSimulate = false;
+  std::int64_t resumeLeft = 0;
+  if (!opts_.resumeFrom.empty()) {
+    const io::CheckpointInfo info = io::inspectCheckpoint(opts_.resumeFrom);
+    auto intOf = [&](const char* k) -> std::int64_t {
+      const auto it = info.ints.find(k);
+      if (it == info.ints.end() || it->second.empty())
+        throw InputError(SourceLoc{opts_.resumeFrom, 0, 0}, std::string("checkpoint has no state '") + k + "'",
+                         "it was not written by meltdem's restart commands");
+      return it->second[0];
+    };
+    resumeAt = static_cast<std::size_t>(intOf("command_index"));
+    resumeInSimulate = intOf("in_simulate") != 0;
+    resumeLeft = intOf("steps_left");
+  }
+  auto load = [&]() {
+    loadRestart(opts_.resumeFrom, SourceLoc{opts_.resumeFrom, 0, 0});
+    if (opts_.resumeSteps) stopAtStep_ = step_ + *opts_.resumeSteps;
+    if (opts_.resumeUntilTime)
+      stopAtStep_ = step_ + std::max<std::int64_t>(0, std::llround((*opts_.resumeUntilTime - time_) / timestep_->dt));
+  };
+  for (std::size_t ci = 0; ci < deck_.commands.size(); ++ci) {
+    commandIndex_ = ci;
+    const cmd::Command& c = deck_.commands[ci];
+    if (resumeAt && ci < *resumeAt) {
+      if (isSetupCommand(c)) apply(c);
+      continue;
+    }
+    if (resumeAt && ci == *resumeAt) {
+      resumeAt.reset();
+      load();
+      if (resumeInSimulate) {
+        prepareRun(std::get<cmd::Simulate>(c).loc);
+        runSteps(resumeLeft);
+        continue;
+      }
+    }
+    if (stopAtStep_ && step_ >= *stopAtStep_) break;
+    apply(c);
+  }
+  if (resumeAt) load();  // the checkpoint was taken after the last command
+  // --steps / --until-time beyond the deck's end: keep going with the last settings.
+  if (stopAtStep_ && step_ < *stopAtStep_) advance(*stopAtStep_ - step_);
   summary_.step = step_;
   summary_.time = time_;
   summary_.particles = globalCount();
@@ -118,10 +164,22 @@ void Simulation::apply(const cmd::Command& command) {
             cfd_ = c;
             heat_->setFluid(c);
           },
-          [&](const cmd::WriteRestart& c) { notYet(c.loc, "write_restart", "HDF5 checkpoints (issue 6)"); },
-          [&](const cmd::Restart& c) { notYet(c.loc, "restart", "HDF5 checkpoints (issue 6)"); },
-          [&](const cmd::ReadRestart& c) { notYet(c.loc, "read_restart", "HDF5 checkpoints (issue 6)"); },
-          [&](const cmd::OutputSettings& c) { notYet(c.loc, "output_settings", "HDF5 dumps (issue 6)"); },
+          [&](const cmd::WriteRestart& c) {
+            ensureDomain(c.loc);
+            if (!timestep_) throw InputError(c.loc, "write_restart before simulation_timestep", "set the time step first");
+            commandIndex_ += 1;  // a resume continues after this command
+            writeRestart(outPath(c.file));
+            commandIndex_ -= 1;
+          },
+          [&](const cmd::Restart& c) {
+            restartCfg_ = c;
+            nextRestartTime_ = time_ + c.everyTime;
+          },
+          [&](const cmd::ReadRestart& c) { loadRestart(c.file, c.loc); },
+          [&](const cmd::OutputSettings& c) {
+            outputCfg_ = c;
+            nextDumpTime_ = time_;
+          },
       },
       command);
 }

@@ -53,7 +53,9 @@ void expectState(const io::CheckpointState& got) {
   for (const auto& [k, v] : want.reals) {
     ASSERT_TRUE(got.reals.count(k)) << k;
     ASSERT_EQ(got.reals.at(k).size(), v.size()) << k;
-    EXPECT_EQ(std::memcmp(got.reals.at(k).data(), v.data(), v.size() * 8), 0) << k;
+    if (!v.empty()) {
+      EXPECT_EQ(std::memcmp(got.reals.at(k).data(), v.data(), v.size() * 8), 0) << k;
+    }
   }
 }
 
@@ -87,6 +89,7 @@ TEST(Checkpoint, RoundTripSameRanks) {
   const std::string path = dir.file("c.h5");
   writeStandard(path);
   expectReadsBack(MPI_COMM_WORLD, path);
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);  // every handle closed
 }
 
 // Compression is off by default (h5_util.hpp says why) but must keep working when enabled:
@@ -281,4 +284,30 @@ TEST(Checkpoint, UnwritableFolderIsRuntimeFailureOnAllRanks) {
     msg = e.what();
   }
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
+}
+
+// A write failing midway on one rank (injected after the third raw-data write: a full
+// disk on one I/O aggregator) is a RuntimeFailure on every rank, removes its .tmp, and leaves
+// the previous checkpoint as it was. (A real full disk cannot be simulated here: the file-size
+// rlimit also fails HDF5's metadata flush at close, which HDF5 1.10.8 turns into a crash at
+// MPI_Finalize; see h5::closeFile.)
+TEST(Checkpoint, WriteFailingMidwayKeepsPreviousCheckpoint) {
+  TempDir dir;
+  const std::string path = dir.file("c.h5");
+  writeStandard(path);
+  ParticleStore big;
+  registerExtras(big);
+  fillParticles(big, 300000 + 20000 * worldRank(), 2000);
+  std::string msg = "no error";
+  try {
+    io::detail::writeCheckpointWith(MPI_COMM_WORLD, path, big, {}, {}, io::detail::WriteOptions{0, 3});
+  } catch (const RuntimeFailure& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("cannot write checkpoint " + path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("injected write failure"), std::string::npos) << msg;
+  MPI_Barrier(MPI_COMM_WORLD);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  expectReadsBack(MPI_COMM_WORLD, path);
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);  // nothing left open on failure
 }

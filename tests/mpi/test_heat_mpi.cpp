@@ -15,7 +15,7 @@ using namespace meltdem;
 
 namespace {
 const char* kDeck =
-    "simulation_domain low (0,0,0) high (0.02,0.02,0.02)\n"
+    "simulation_domain low (0,0,0) high (0.02,0.02,0.03)\n"
     "boundary_conditions x periodic y periodic z fixed\n"
     "materials {glass}\n"
     "material_properties glass density 2500 youngsModulus 5e6 poissonsRatio 0.25 "
@@ -24,10 +24,10 @@ const char* kDeck =
     "primitive_wall id floor material glass type plane normal_axis z offset 0\n"
     "particle_template id b material glass radius 0.001\n"
     "particle_distribution id d templates {b} fractions {1}\n"
-    "region id fill type block low (0,0,0) high (0.02,0.02,0.02)\n"
-    "region id low type block low (0,0,0) high (0.02,0.02,0.006)\n"
-    "insertion mode pack region fill particle_distribution d target_particle_count 700 seed 8\n"
-    "set particle_property temperature 500 region low\n"
+    "region id fill type block low (0,0,0) high (0.02,0.02,0.03)\n"
+    "region id bottom type block low (0,0,0) high (0.02,0.02,0.01)\n"
+    "insertion mode pack region fill particle_distribution d target_particle_count 450 seed 8\n"
+    "set particle_property temperature 500 region bottom\n"
     "enable_gravity\n"
     "simulation_timestep 2e-5\n"
     "simulate time_steps 10000\n";

@@ -170,7 +170,8 @@ TEST(DeckCommands2, EnableCfdCouplingRanzMarshall) {
 }
 
 TEST(DeckCommands2, EnableCfdCouplingConstantDefaults) {
-  const auto& f = nth<cmd::EnableCfdCoupling>(parse(kDefaults));
+  const auto dd = parse(kDefaults);
+  const auto& f = nth<cmd::EnableCfdCoupling>(dd);
   EXPECT_EQ(f.loc.str(), "deck.in:8:1");
   EXPECT_DOUBLE_EQ(f.fluidTemperature, 290);
   EXPECT_EQ(f.htcModel, cmd::HeatTransferCoefficientModel::Constant);
@@ -198,7 +199,8 @@ TEST(DeckCommands2, RestartCommands) {
   EXPECT_DOUBLE_EQ(p.everyTime, 0.01);
   EXPECT_EQ(p.filePattern, "ck_%s.h5");
   EXPECT_EQ(p.keep, 3);
-  const auto& q = nth<cmd::Restart>(parse(kDefaults));
+  const auto dd = parse(kDefaults);
+  const auto& q = nth<cmd::Restart>(dd);
   EXPECT_EQ(q.filePattern, "a_%s.h5");
   EXPECT_EQ(q.keep, 2);
   // An absolute path stays as it is.
@@ -207,13 +209,15 @@ TEST(DeckCommands2, RestartCommands) {
 }
 
 TEST(DeckCommands2, OutputSettings) {
-  const auto& o = nth<cmd::OutputSettings>(parse(kGood));
+  const auto d = parse(kGood);
+  const auto& o = nth<cmd::OutputSettings>(d);
   EXPECT_EQ(o.loc.str(), "deck.in:18:1");
   EXPECT_EQ(o.folder, "dumps");
   EXPECT_FALSE(o.writeParticles);
   EXPECT_EQ(o.particleProperties, (std::vector<std::string>{"temperature", "radius"}));
   EXPECT_EQ(o.everyTime, std::optional<double>(0.005));
-  const auto& dflt = nth<cmd::OutputSettings>(parse(kDefaults));
+  const auto dd = parse(kDefaults);
+  const auto& dflt = nth<cmd::OutputSettings>(dd);
   EXPECT_EQ(dflt.folder, "out");
   EXPECT_TRUE(dflt.writeParticles);
   EXPECT_TRUE(dflt.particleProperties.empty());

@@ -1,0 +1,401 @@
+#!/usr/bin/env python3
+"""Helpers of the benchmark scripts in scripts/bench/ (standard library only).
+
+  bench_util.py record RESULTS code=meltdem|liggghts ranks=P rep=K dir=RUNDIR bed=BEDDIR
+      parses one finished run (meltdem OUT/summary.json + thermo.csv, or the LIGGGHTS log and
+      final dump, and the per-rank /usr/bin/time -v files) and appends one JSON line per
+      timed block to RESULTS
+  bench_util.py scaling RESULTS     the strong-scaling table
+  bench_util.py heat RESULTS        the heat-transfer overhead table
+  bench_util.py compare RESULTS     the meltdem vs LIGGGHTS table
+  bench_util.py physics RESULTS     settled-bed and heat observables of both codes
+  bench_util.py warnings RESULTS    warnings and errors printed by the runs
+"""
+import csv
+import glob
+import json
+import math
+import os
+import re
+import statistics
+import sys
+
+
+def median(xs):
+    xs = [x for x in xs if x is not None]
+    return statistics.median(xs) if xs else None
+
+
+def fmt(x, spec):
+    return "n/a" if x is None else format(x, spec)
+
+
+# ---------------------------------------------------------------- per-rank /usr/bin/time -v
+def read_times(run_dir):
+    ranks = []
+    for path in sorted(glob.glob(os.path.join(run_dir, "time.*")), key=lambda p: int(p.rsplit(".", 1)[1])):
+        d = {}
+        with open(path) as f:
+            for line in f:
+                line = line.strip()
+                if line.startswith("Maximum resident set size (kbytes):"):
+                    d["rss_kb"] = int(line.split(":")[1])
+                elif line.startswith("User time (seconds):"):
+                    d["user_s"] = float(line.split(":")[1])
+                elif line.startswith("System time (seconds):"):
+                    d["sys_s"] = float(line.split(":")[1])
+                elif line.startswith("Elapsed (wall clock) time"):
+                    t = line.rsplit(" ", 1)[1].split(":")
+                    d["elapsed_s"] = sum(float(v) * 60 ** i for i, v in enumerate(reversed(t)))
+        ranks.append(d)
+    return ranks
+
+
+def warnings_in(log_path, pattern=r"warn|error"):
+    out = []
+    if not os.path.exists(log_path):
+        return out
+    rx = re.compile(pattern, re.I)
+    with open(log_path, errors="replace") as f:
+        for line in f:
+            line = line.rstrip()
+            if rx.search(line) and line not in out:
+                out.append(line)
+    return out
+
+
+# ---------------------------------------------------------------- geometry of a final state
+def contact_stats(pos, rad, side):
+    """Contacts per particle (pairs with overlap > 0, counted at both ends), wall contacts
+    per particle, and the largest overlap / smaller radius, from positions and radii."""
+    n = len(pos)
+    if n == 0:
+        return {}
+    cell = 2 * max(rad)
+    grid = {}
+    for i, (x, y, z) in enumerate(pos):
+        grid.setdefault((int(x // cell), int(y // cell), int(z // cell)), []).append(i)
+    pairs = 0
+    max_ov = 0.0
+    for (cx, cy, cz), members in grid.items():
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    other = grid.get((cx + dx, cy + dy, cz + dz))
+                    if not other:
+                        continue
+                    for i in members:
+                        xi, yi, zi = pos[i]
+                        ri = rad[i]
+                        for j in other:
+                            if j <= i:
+                                continue
+                            xj, yj, zj = pos[j]
+                            s = ri + rad[j]
+                            d2 = (xi - xj) ** 2 + (yi - yj) ** 2 + (zi - zj) ** 2
+                            if d2 < s * s:
+                                pairs += 1
+                                max_ov = max(max_ov, (s - math.sqrt(d2)) / min(ri, rad[j]))
+    walls = 0
+    for (x, y, z), r in zip(pos, rad):
+        for d in (z, x, side - x, y, side - y):
+            if d < r:
+                walls += 1
+                max_ov = max(max_ov, (r - d) / r)
+    return {"contacts_per_particle_geom": 2.0 * pairs / n, "wall_contacts_per_particle": walls / n,
+            "max_overlap_ratio": max_ov}
+
+
+def read_dump(path):
+    pos, rad = [], []
+    with open(path) as f:
+        lines = f.read().split("\n")
+    k = lines.index(next(l for l in lines if l.startswith("ITEM: ATOMS")))
+    cols = lines[k].split()[2:]
+    ix, iy, iz, ir = (cols.index(c) for c in ("x", "y", "z", "radius"))
+    for line in lines[k + 1:]:
+        v = line.split()
+        if len(v) == len(cols):
+            pos.append((float(v[ix]), float(v[iy]), float(v[iz])))
+            rad.append(float(v[ir]))
+    return pos, rad
+
+
+# ---------------------------------------------------------------- meltdem
+def parse_meltdem(run_dir, bed):
+    out = os.path.join(run_dir, "out")
+    with open(os.path.join(out, "summary.json")) as f:
+        summ = json.load(f)
+    rows = []
+    with open(os.path.join(out, "thermo.csv")) as f:
+        rows = list(csv.DictReader(f))
+    runs = summ["runs"]
+    phases = {"mech": ["mech"], "heat": ["heat"], "mech+heat": ["mech", "heat"]}[bed["timed"]]
+    if len(runs) != 1 + len(phases):
+        raise SystemExit(f"bench_util: {out}/summary.json has {len(runs)} runs, expected {1 + len(phases)}")
+    settle_steps = runs[0]["steps"]
+
+    def row_at(step):
+        best = None
+        for r in rows:
+            if int(float(r["step"])) == step:
+                best = r  # the last row of that step (the end of a simulate)
+        return best
+
+    def val(r, key):
+        return float(r[key]) if r is not None and key in r and r[key] != "" else None
+
+    peak_ke = max(float(r["ke"]) for r in rows[: [int(float(r["step"])) for r in rows].index(settle_steps) + 1])
+    settle_row = row_at(settle_steps)
+    blocks = []
+    step = settle_steps
+    for phase, run in zip(phases, runs[1:]):
+        start = row_at(step)
+        step += run["steps"]
+        end = row_at(step)
+        b = {"phase": phase, "steps": run["steps"], "wall_s": run["wall_s"],
+             "particle_steps_per_s": run["particle_steps_per_s"],
+             "ke_end": val(end, "ke"), "max_overlap_ratio": val(end, "max_overlap_ratio"),
+             "contacts_per_particle": None, "contacts_note": "meltdem does not report contacts"}
+        if phase == "heat":
+            b["mean_T_end"] = val(end, "id_heat.mean_temperature")
+            b["max_T_end"] = val(end, "id_heat.max_temperature")
+            t0 = val(start, "id_heat.mean_temperature")
+            # with --timed mech+heat the heat starts at the block start (300 K everywhere)
+            b["mean_T_start"] = t0 if bed["timed"] == "heat" else 300.0
+            b["heat_in_end"] = val(end, "id_heat.heat_in")
+            b["energy_error_end"] = val(end, "id_heat.energy_error")
+        blocks.append(b)
+    common = {"particles": summ["particles"], "lost_particles": summ.get("lost_particles"),
+              "settle_steps": settle_steps, "settle_wall_s": runs[0]["wall_s"],
+              "peak_ke": peak_ke, "settle_ke": val(settle_row, "ke"), "checksum": summ.get("checksum")}
+    return common, blocks
+
+
+# ---------------------------------------------------------------- LIGGGHTS
+LOOP_RX = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def parse_liggghts(run_dir, bed):
+    log = os.path.join(run_dir, "log.liggghts")
+    if not os.path.exists(log):
+        log = os.path.join(run_dir, "log.txt")
+    with open(log, errors="replace") as f:
+        lines = f.read().split("\n")
+    sections, cur, header = [], None, None
+    loops = []
+    builds = []
+    for line in lines:
+        s = line.split()
+        if s[:2] == ["Step", "Atoms"]:
+            header, cur = s, []
+            sections.append(cur)
+            continue
+        m = LOOP_RX.search(line)
+        if m:
+            loops.append((float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))))
+            header = None
+            continue
+        if line.startswith("Neighbor list builds"):
+            builds.append(int(line.split("=")[1]))
+        if header and len(s) == len(header):
+            try:
+                cur.append(dict(zip(header, (float(v) for v in s))))
+            except ValueError:
+                pass
+    if len(loops) < 2:
+        raise SystemExit(f"bench_util: {log}: expected the settle and the timed 'Loop time' lines, found {len(loops)}")
+    settle, timed = loops[0], loops[1]
+
+    def ke(r):
+        return r["KinEng"] + r.get("rke", 0.0)
+
+    peak_ke = max(ke(r) for r in sections[0])
+    final = sections[2][-1] if len(sections) > 2 and sections[2] else {}
+    end = sections[1][-1]
+    b = {"phase": "heat" if bed["heat"] != "off" else "mech", "steps": timed[2], "wall_s": timed[0],
+         "particle_steps_per_s": timed[3] * timed[2] / timed[0] if timed[0] > 0 else None,
+         "ke_end": ke(end), "contacts_per_particle": final.get("cnavg"),
+         "neighbor_builds_timed": builds[1] if len(builds) > 1 else None}
+    if bed["heat"] != "off":
+        b["mean_T_start"] = sections[1][0].get("Tmean")
+        b["mean_T_end"] = end.get("Tmean")
+        b["max_T_end"] = end.get("Tmax")
+    dump = os.path.join(run_dir, "final.dump")
+    if os.path.exists(dump):
+        pos, rad = read_dump(dump)
+        g = contact_stats(pos, rad, bed["side"])
+        b.update({"contacts_per_particle_geom": g["contacts_per_particle_geom"],
+                  "wall_contacts_per_particle": g["wall_contacts_per_particle"],
+                  "max_overlap_ratio": g["max_overlap_ratio"]})
+    common = {"particles": timed[3], "settle_steps": settle[2], "settle_wall_s": settle[0],
+              "peak_ke": peak_ke, "settle_ke": ke(sections[0][-1])}
+    return common, [b]
+
+
+# ---------------------------------------------------------------- record
+def cmd_record(results, kv):
+    a = dict(x.split("=", 1) for x in kv)
+    run_dir, bed_dir = a["dir"], a["bed"]
+    with open(os.path.join(bed_dir, "bed.json")) as f:
+        bed = json.load(f)
+    code = a["code"]
+    common, blocks = (parse_meltdem if code == "meltdem" else parse_liggghts)(run_dir, bed)
+    times = read_times(run_dir)
+    warn = warnings_in(os.path.join(run_dir, "log.txt"))
+    heat_case = {"off": "mech", "batchelor": "heat:batchelor", "liggghts": "heat:liggghts"}[bed["heat"]]
+    with open(results, "a") as f:
+        for b in blocks:
+            rec = {"code": code, "case": "mech" if b["phase"] == "mech" else heat_case, "n": bed["n"],
+                   "ranks": int(a["ranks"]), "rep": int(a["rep"]), "launch": a.get("launch", run_dir),
+                   "timed": bed["timed"], "dir": run_dir, "rss_kb": [t.get("rss_kb") for t in times],
+                   "cpu_share": [((t.get("user_s", 0) + t.get("sys_s", 0)) / t["elapsed_s"]) if t.get("elapsed_s") else None
+                                 for t in times],
+                   "warnings": warn, "load": open("/proc/loadavg").read().split()[0]}
+            rec.update(common)
+            rec.update(b)
+            f.write(json.dumps(rec) + "\n")
+            print(f"  {code:8s} {rec['case']:15s} ranks {rec['ranks']} rep {rec['rep']}: {rec['steps']} steps in "
+                  f"{rec['wall_s']:.3f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s); settle ke "
+                  f"{common['settle_ke']:.3g} J (peak {common['peak_ke']:.3g} J); cpu/wall per rank "
+                  f"{', '.join(fmt(c, '.2f') for c in rec['cpu_share'])}; load {rec['load']}")
+
+
+def load(results):
+    with open(results) as f:
+        return [json.loads(l) for l in f if l.strip()]
+
+
+def group(recs, *keys):
+    g = {}
+    for r in recs:
+        g.setdefault(tuple(r[k] for k in keys), []).append(r)
+    return g
+
+
+def table(headers, rows):
+    w = [max(len(str(h)), *(len(str(r[i])) for r in rows)) if rows else len(str(h)) for i, h in enumerate(headers)]
+    line = lambda cells: "| " + " | ".join(str(c).rjust(w[i]) for i, c in enumerate(cells)) + " |"
+    print(line(headers))
+    print("|" + "|".join("-" * (x + 2) for x in w) + "|")
+    for r in rows:
+        print(line(r))
+
+
+def runs_str(rs):
+    return " ".join(f"{r['wall_s']:.2f}" for r in sorted(rs, key=lambda r: r["rep"]))
+
+
+# ---------------------------------------------------------------- tables
+def cmd_scaling(results):
+    recs = [r for r in load(results) if r["code"] == "meltdem" and r["case"] == "mech"]
+    g = group(recs, "ranks")
+    base = None
+    rows = []
+    for (p,), rs in sorted(g.items()):
+        t = median(r["wall_s"] for r in rs)
+        n, steps = rs[0]["particles"], rs[0]["steps"]
+        if p == 1:
+            base = t
+        eff = base / (p * t) if base else None
+        rows.append([p, len(rs), f"{t:.2f}", runs_str(rs), f"{n * steps / t:.3g}", fmt(eff, ".2f"),
+                     f"{median(max(x for x in r['cpu_share'] if x) for r in rs):.2f}"])
+    n = recs[0]["particles"] if recs else "?"
+    steps = recs[0]["steps"] if recs else "?"
+    print(f"\nStrong scaling, meltdem, settled bed of {n} spheres, timed {steps} steps (median of the runs):")
+    table(["ranks", "runs", "median wall s", f"wall s of each run", "particle-steps/s", "parallel efficiency",
+           "cpu/wall per rank"], rows)
+    print("parallel efficiency = T(1) / (P * T(P)) of the medians; cpu/wall < 1 means the rank did not get a full core")
+
+
+def cmd_heat(results):
+    recs = [r for r in load(results) if r["code"] == "meltdem"]
+    launches = group(recs, "launch")
+    per = {}
+    for _, rs in launches.items():
+        mech = [r for r in rs if r["case"] == "mech"]
+        heat = [r for r in rs if r["case"] != "mech"]
+        if len(mech) == 1 and len(heat) == 1:
+            per.setdefault((heat[0]["case"], heat[0]["ranks"]), []).append((mech[0], heat[0]))
+    rows = []
+    for (case, p), pairs in sorted(per.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        tm = median(m["wall_s"] for m, _ in pairs)
+        th = median(h["wall_s"] for _, h in pairs)
+        same = [h["wall_s"] / m["wall_s"] - 1 for m, h in pairs]
+        over = median(same)
+        rows.append([p, case.split(":")[1], len(pairs), f"{tm:.2f}", f"{th:.2f}",
+                     " ".join(f"{100 * x:+.1f}" for x in same), f"{100 * over:+.1f} %",
+                     f"{100 * (th / tm - 1):+.1f} %", "yes" if over <= 0.15 else "NO"])
+    n = recs[0]["particles"] if recs else "?"
+    steps = recs[0]["steps"] if recs else "?"
+    print(f"\nHeat-transfer overhead, meltdem, settled bed of {n} spheres, {steps} timed steps without heat, "
+          f"then {steps} with heat on the same bed in the same run:")
+    table(["ranks", "conduction_model", "runs", "median wall s, no heat", "median wall s, heat",
+           "overhead of each run %", "median of same-run overheads", "ratio of medians", "<= 15 %"], rows)
+
+
+def cmd_compare(results):
+    recs = load(results)
+    g = group(recs, "code", "case", "ranks")
+    speed = {k: median(r["particle_steps_per_s"] for r in rs) for k, rs in g.items()}
+    rows = []
+    for (code, case, p), rs in sorted(g.items(), key=lambda kv: (kv[0][1], kv[0][2], kv[0][0] != "meltdem")):
+        t = median(r["wall_s"] for r in rs)
+        cpp = median(r.get("contacts_per_particle") for r in rs)
+        rss = median(max(x for x in r["rss_kb"] if x) for r in rs) / 1024
+        other = speed.get(("liggghts", case if code == "meltdem" else case, p))
+        ratio = f"{speed[(code, case, p)] / other:.3f}" if code == "meltdem" and other else ("1 (ref)" if code == "liggghts" else "n/a")
+        rows.append([code, case, rs[0]["particles"], p, len(rs), f"{t:.2f}", runs_str(rs),
+                     f"{speed[(code, case, p)]:.3g}", fmt(cpp, ".3f"), f"{rss:.1f}", ratio])
+    print("\nmeltdem vs LIGGGHTS 3.8, same settled bed, timed steps after the settle (medians):")
+    table(["code", "case", "N", "ranks", "runs", "median wall s", "wall s of each run", "particle-steps/s",
+           "contacts/particle", "peak RSS/rank MiB", "meltdem/LIGGGHTS speed"], rows)
+    print("contacts/particle: particle-particle contacts per particle at the end of the timed run; meltdem does not\n"
+          "report contacts (n/a). peak RSS: the largest rank's maximum resident set size over the whole run\n"
+          "(settle included), median over runs. speed ratio > 1: meltdem is faster.")
+
+
+def cmd_physics(results):
+    recs = load(results)
+    g = group(recs, "code", "case", "ranks")
+    rows = []
+    for (code, case, p), rs in sorted(g.items(), key=lambda kv: (kv[0][1], kv[0][2], kv[0][0] != "meltdem")):
+        def m(k):
+            return median(r.get(k) for r in rs)
+        dT = median((r["mean_T_end"] - r["mean_T_start"]) if r.get("mean_T_end") is not None and r.get("mean_T_start") is not None else None for r in rs)
+        rows.append([code, case, p, fmt(m("peak_ke"), ".4g"), fmt(m("settle_ke"), ".3g"), fmt(m("ke_end"), ".3g"),
+                     fmt(m("contacts_per_particle"), ".3f"), fmt(m("contacts_per_particle_geom"), ".3f"),
+                     fmt(m("wall_contacts_per_particle"), ".3f"), fmt(m("max_overlap_ratio"), ".4f"),
+                     fmt(dT, ".3e"), fmt(m("max_T_end"), ".3f")])
+    print("\nPhysics of the two codes on the same bed (medians over runs):")
+    table(["code", "case", "ranks", "peak ke J (settle)", "ke J end of settle", "ke J end of timed",
+           "contacts/particle (reported)", "contacts/particle (from dump)", "wall contacts/particle",
+           "max overlap/r", "mean T rise K (timed)", "max T K"], rows)
+    print("ke: translational + rotational. meltdem: max_overlap_ratio column of thermo.csv (particles and walls);\n"
+          "LIGGGHTS: computed from the final dump by bench_util.py, as are the 'from dump' contact counts.")
+
+
+def cmd_warnings(results):
+    seen = {}
+    for r in load(results):
+        for w in r.get("warnings", []):
+            seen.setdefault((r["code"], w), set()).add(r["ranks"])
+    print("\nWarnings/errors printed by the runs:" if seen else "\nNo warnings or errors printed by the runs.")
+    for (code, w), ranks in sorted(seen.items()):
+        print(f"  {code} (ranks {sorted(ranks)}): {w}")
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    cmd, results = sys.argv[1], sys.argv[2]
+    if cmd == "record":
+        cmd_record(results, sys.argv[3:])
+    elif cmd in ("scaling", "heat", "compare", "physics", "warnings"):
+        globals()["cmd_" + cmd](results)
+    else:
+        sys.exit(__doc__)
+
+
+if __name__ == "__main__":
+    main()
