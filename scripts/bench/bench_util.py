@@ -127,8 +127,24 @@ def parse_meltdem(run_dir, bed):
     with open(os.path.join(out, "summary.json")) as f:
         summ = json.load(f)
     rows = []
+    notes = []
     with open(os.path.join(out, "thermo.csv")) as f:
-        rows = list(csv.DictReader(f))
+        reader = csv.reader(f)
+        header = next(reader)
+        for cells in reader:
+            if len(cells) > len(header) and bed["timed"] == "mech+heat" and len(cells) == len(header) + len(HEAT_COLS):
+                # meltdem keeps the first status_style's header when a later status_style adds
+                # columns; the rows after it carry the heat columns of bed_deck.py's status_style.
+                names = header + HEAT_COLS
+                msg = (f"thermo.csv: the header has {len(header)} columns but rows after the second status_style "
+                       f"have {len(cells)} (meltdem does not rewrite the header); read them as {','.join(HEAT_COLS)}")
+                if msg not in notes:
+                    notes.append(msg)
+            elif len(cells) != len(header):
+                raise SystemExit(f"bench_util: {out}/thermo.csv: a row has {len(cells)} cells, the header {len(header)}")
+            else:
+                names = header
+            rows.append(dict(zip(names, cells)))
     runs = summ["runs"]
     phases = {"mech": ["mech"], "heat": ["heat"], "mech+heat": ["mech", "heat"]}[bed["timed"]]
     if len(runs) != 1 + len(phases):
@@ -168,11 +184,13 @@ def parse_meltdem(run_dir, bed):
         blocks.append(b)
     common = {"particles": summ["particles"], "lost_particles": summ.get("lost_particles"),
               "settle_steps": settle_steps, "settle_wall_s": runs[0]["wall_s"],
-              "peak_ke": peak_ke, "settle_ke": val(settle_row, "ke"), "checksum": summ.get("checksum")}
+              "peak_ke": peak_ke, "settle_ke": val(settle_row, "ke"), "checksum": summ.get("checksum"),
+              "parse_notes": notes}
     return common, blocks
 
 
 # ---------------------------------------------------------------- LIGGGHTS
+HEAT_COLS = ["id_heat.mean_temperature", "id_heat.max_temperature", "id_heat.heat_in", "id_heat.energy_error"]
 LOOP_RX = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
@@ -242,7 +260,7 @@ def cmd_record(results, kv):
     code = a["code"]
     common, blocks = (parse_meltdem if code == "meltdem" else parse_liggghts)(run_dir, bed)
     times = read_times(run_dir)
-    warn = warnings_in(os.path.join(run_dir, "log.txt"))
+    warn = warnings_in(os.path.join(run_dir, "log.txt")) + ["(bench_util) " + x for x in common.pop("parse_notes", [])]
     heat_case = {"off": "mech", "batchelor": "heat:batchelor", "liggghts": "heat:liggghts"}[bed["heat"]]
     with open(results, "a") as f:
         for b in blocks:
@@ -283,7 +301,7 @@ def table(headers, rows):
 
 
 def runs_str(rs):
-    return " ".join(f"{r['wall_s']:.2f}" for r in sorted(rs, key=lambda r: r["rep"]))
+    return " ".join(f"{r['wall_s']:.3f}" for r in sorted(rs, key=lambda r: r["rep"]))
 
 
 # ---------------------------------------------------------------- tables
@@ -298,7 +316,7 @@ def cmd_scaling(results):
         if p == 1:
             base = t
         eff = base / (p * t) if base else None
-        rows.append([p, len(rs), f"{t:.2f}", runs_str(rs), f"{n * steps / t:.3g}", fmt(eff, ".2f"),
+        rows.append([p, len(rs), f"{t:.3f}", runs_str(rs), f"{n * steps / t:.3g}", fmt(eff, ".2f"),
                      f"{median(max(x for x in r['cpu_share'] if x) for r in rs):.2f}"])
     n = recs[0]["particles"] if recs else "?"
     steps = recs[0]["steps"] if recs else "?"
@@ -323,7 +341,7 @@ def cmd_heat(results):
         th = median(h["wall_s"] for _, h in pairs)
         same = [h["wall_s"] / m["wall_s"] - 1 for m, h in pairs]
         over = median(same)
-        rows.append([p, case.split(":")[1], len(pairs), f"{tm:.2f}", f"{th:.2f}",
+        rows.append([p, case.split(":")[1], len(pairs), f"{tm:.3f}", f"{th:.3f}",
                      " ".join(f"{100 * x:+.1f}" for x in same), f"{100 * over:+.1f} %",
                      f"{100 * (th / tm - 1):+.1f} %", "yes" if over <= 0.15 else "NO"])
     n = recs[0]["particles"] if recs else "?"
@@ -345,7 +363,7 @@ def cmd_compare(results):
         rss = median(max(x for x in r["rss_kb"] if x) for r in rs) / 1024
         other = speed.get(("liggghts", case if code == "meltdem" else case, p))
         ratio = f"{speed[(code, case, p)] / other:.3f}" if code == "meltdem" and other else ("1 (ref)" if code == "liggghts" else "n/a")
-        rows.append([code, case, rs[0]["particles"], p, len(rs), f"{t:.2f}", runs_str(rs),
+        rows.append([code, case, rs[0]["particles"], p, len(rs), f"{t:.3f}", runs_str(rs),
                      f"{speed[(code, case, p)]:.3g}", fmt(cpp, ".3f"), f"{rss:.1f}", ratio])
     print("\nmeltdem vs LIGGGHTS 3.8, same settled bed, timed steps after the settle (medians):")
     table(["code", "case", "N", "ranks", "runs", "median wall s", "wall s of each run", "particle-steps/s",
@@ -353,6 +371,9 @@ def cmd_compare(results):
     print("contacts/particle: particle-particle contacts per particle at the end of the timed run; meltdem does not\n"
           "report contacts (n/a). peak RSS: the largest rank's maximum resident set size over the whole run\n"
           "(settle included), median over runs. speed ratio > 1: meltdem is faster.")
+    if any(r["code"] == "meltdem" and r.get("timed") == "mech+heat" for r in recs):
+        print("meltdem ran mech and heat in one launch (settle, mech block, enable_heat_transfer, heat block): its\n"
+              "heat rows time the second block on the same bed, and both rows share the launch's peak RSS.")
 
 
 def cmd_physics(results):

@@ -34,7 +34,7 @@ std::string writeIndex(const std::string& dir, const std::vector<DumpRecord>& hi
 
 DumpRecord writeDump(MPI_Comm comm, const std::string& dir, std::int64_t step, double time,
                      const ParticleStore& store, const std::vector<std::string>& fields,
-                     std::vector<DumpRecord>& history) {
+                     const std::vector<DumpRecord>& history) {
   h5::silence();
   const int rank = h5::rankOf(comm);
   const FieldRegistry& reg = store.registry();
@@ -107,12 +107,15 @@ DumpRecord writeDump(MPI_Comm comm, const std::string& dir, std::int64_t step, d
   file.reset();
   if (!ls.ok()) throw failure(ls.error());
 
-  history.push_back(rec);
-  if (rank == 0) err = writeIndex(dir, history);
-  if (auto e = h5::agree(comm, err.empty(), err); !e.empty()) {
-    history.pop_back();  // the index does not list it, so neither does the history
-    throw RuntimeFailure("cannot write dump index: " + e);
+  // The caller keeps the history (and appends the returned record); the index lists it plus
+  // this dump.
+  if (rank == 0) {
+    std::vector<DumpRecord> all = history;
+    all.push_back(rec);
+    err = writeIndex(dir, all);
   }
+  if (auto e = h5::agree(comm, err.empty(), err); !e.empty())
+    throw RuntimeFailure("cannot write dump index: " + e);
   return rec;
 }
 

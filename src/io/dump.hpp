@@ -25,11 +25,11 @@ struct DumpRecord {
 
 // Collective. Writes DIR/particles_<step>.h5 (DIR is created if missing) with "x", "id" and
 // `fields` (names of registered fields; an unknown name throws std::invalid_argument on every
-// rank) and returns its record, which it also appends to `history`. Then rank 0 rewrites
-// DIR/particles.xdmf listing all of `history`. Throws RuntimeFailure on every rank when a
-// file cannot be written.
+// rank) and returns its record. Then rank 0 rewrites DIR/particles.xdmf listing `history` +
+// this record; `history` is not modified (the caller appends the returned record). Throws
+// RuntimeFailure on every rank when a file cannot be written.
 DumpRecord writeDump(MPI_Comm comm, const std::string& dir, std::int64_t step, double time,
                      const ParticleStore& store, const std::vector<std::string>& fields,
-                     std::vector<DumpRecord>& history);
+                     const std::vector<DumpRecord>& history);
 
 }  // namespace meltdem::io

@@ -16,8 +16,8 @@ namespace meltdem::io::h5 {
 // Deflate level for particle and contact datasets (0 = contiguous, no filter). Measured on
 // 100k particles x 22 values (17.6 MB; tests/mpi/test_checkpoint_bench.cpp): shuffle +
 // deflate 1 shrinks the file by only 34% (position/velocity mantissas are noise) but cuts
-// write speed from 300-2300 MB/s to 25-50 MB/s on 1-2 ranks, i.e. it costs far more time
-// than writing the bytes it saves on any disk faster than ~30 MB/s. So it is off; set 1 here
+// write speed from 200-700 MB/s to 16-36 MB/s on 1-2 ranks (reads 220-490 -> 50-150 MB/s),
+// so it costs far more time than writing the saved bytes on any disk faster than ~30 MB/s. So it is off; set 1 here
 // for a slow shared file system where space matters more.
 inline constexpr int kDeflateLevel = 0;
 // Target chunk size: large enough to amortise per-chunk collective bookkeeping, small

@@ -230,6 +230,7 @@ void ContactForces::load(const ParticleStore& store, const NeighborList& list,
   const std::size_t nw = walls_.size();
   wallHistory_.assign(static_cast<std::size_t>(nOwned) * nw, Vec3::Zero());
   wallTouch_.assign(static_cast<std::size_t>(nOwned) * nw, 0);
+  wallOverlap_.assign(static_cast<std::size_t>(nOwned) * nw, 0.0);
   for (int i = 0; i < nOwned; ++i)
     for (std::size_t k = 0; k < nw; ++k)
       if (const Vec3* h = in.find(id[i], -1 - static_cast<std::int64_t>(k))) {

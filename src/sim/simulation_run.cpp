@@ -112,9 +112,10 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   // Particles added by other ranks' commands count too: agree globally.
   int valid = forcesValid_ ? 1 : 0, all = 0;
   MPI_Allreduce(&valid, &all, 1, MPI_INT, MPI_MIN, mpi_);
+  const bool evaluated = !all;
   if (!all) computeForces();
   forcesValid_ = true;
-  if (heat_) {
+  if (heat_ && evaluated) {
     heat_->updateConductances(store_, *comm_, list_, *contacts_, *materials_);
     const double lim = heat_->stabilityLimit();
     if (lim < 1e300)

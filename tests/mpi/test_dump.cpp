@@ -57,11 +57,14 @@ TEST(Dump, TwoDumpsAndXdmfIndex) {
   const std::vector<std::string> fields{"radius", "v", "shell_temperature", "material", "wall_hits"};
   std::vector<io::DumpRecord> history;
   const auto r0 = io::writeDump(MPI_COMM_WORLD, out, 0, 0.0, s, fields, history);
+  EXPECT_TRUE(history.empty());  // the caller keeps the history
+  history.push_back(r0);
   // Lose the first particle of every non-empty rank before the second dump.
   std::vector<char> drop(static_cast<std::size_t>(s.nOwned()), 0);
   if (!drop.empty()) drop[0] = 1;
   s.removeOwned(drop);
   const auto r1 = io::writeDump(MPI_COMM_WORLD, out, 1500, 1.5e-3, s, fields, history);
+  history.push_back(r1);
 
   ASSERT_EQ(history.size(), 2u);
   EXPECT_EQ(r0.particles, totalFor(worldSize()));
