@@ -310,20 +310,29 @@ def cmd_scaling(results):
     g = group(recs, "ranks")
     base = None
     rows = []
+    t1 = {r["rep"]: r["wall_s"] for r in recs if r["ranks"] == 1}
     for (p,), rs in sorted(g.items()):
         t = median(r["wall_s"] for r in rs)
         n, steps = rs[0]["particles"], rs[0]["steps"]
         if p == 1:
             base = t
         eff = base / (p * t) if base else None
+        rs = sorted(rs, key=lambda r: r["rep"])
+        per_rep = [t1[r["rep"]] / (p * r["wall_s"]) for r in rs if r["rep"] in t1]
         rows.append([p, len(rs), f"{t:.3f}", runs_str(rs), f"{n * steps / t:.3g}", fmt(eff, ".2f"),
-                     f"{median(max(x for x in r['cpu_share'] if x) for r in rs):.2f}"])
+                     " ".join(f"{e:.2f}" for e in per_rep) if base else "n/a",
+                     " ".join(f"{min(x for x in r['cpu_share'] if x):.2f}" for r in rs)])
     n = recs[0]["particles"] if recs else "?"
     steps = recs[0]["steps"] if recs else "?"
     print(f"\nStrong scaling, meltdem, settled bed of {n} spheres, timed {steps} steps (median of the runs):")
-    table(["ranks", "runs", "median wall s", f"wall s of each run", "particle-steps/s", "parallel efficiency",
-           "cpu/wall per rank"], rows)
-    print("parallel efficiency = T(1) / (P * T(P)) of the medians; cpu/wall < 1 means the rank did not get a full core")
+    table(["ranks", "runs", "median wall s", "wall s of each run", "particle-steps/s", "parallel efficiency",
+           "efficiency of each rep", "cpu/wall of each run"], rows)
+    print("parallel efficiency = T(1) / (P * T(P)) of the medians; 'of each rep' pairs the P-rank run with the\n"
+          "1-rank run of the same repetition (adjacent in time). cpu/wall: the least-served rank's CPU time /\n"
+          "elapsed time over the whole launch (settle included); < 1 means it did not get a full core.")
+    st = [r["settle_ke"] / r["peak_ke"] for r in recs if r.get("peak_ke")]
+    if st:
+        print(f"settle check: ke at the end of the settle / peak ke during it = {median(st):.2e} (median)")
 
 
 def cmd_heat(results):

@@ -1,0 +1,145 @@
+// Checkpoints as a user meets them on the command line: `meltdem resume` continues a run
+// from the deck stored in the checkpoint, `meltdem info` describes a file, broken files
+// are input errors (exit 1) naming the file, SIGTERM leaves a checkpoint to resume from,
+// and kill -9 during checkpointing never leaves a torn file behind.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code = -1;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  Result r;
+  FILE* p = popen((std::string(MELTDEM_BINARY_PATH) + " " + args + " 2>&1").c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) r.output += buf;
+  const int status = p ? pclose(p) : -1;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("meltdem_cli_cp_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string summaryChecksum(const fs::path& dir) {
+  std::stringstream js;
+  js << std::ifstream(dir / "summary.json").rdbuf();
+  const std::string s = js.str();
+  const auto at = s.find("\"checksum\": \"");
+  return at == std::string::npos ? "" : s.substr(at + 13, 16);
+}
+
+std::string deck(int n, const std::string& tail) {
+  return "simulation_domain low (0,0,0) high (0.02,0.02,0.03)\n"
+         "boundary_conditions x periodic y periodic z fixed\n"
+         "materials {m}\n"
+         "material_properties m density 2500 youngsModulus 5e6 poissonsRatio 0.25 coefficientRestitution 0.5 "
+         "coefficientFriction 0.5\n"
+         "primitive_wall id floor material m type plane normal_axis z offset 0\n"
+         "particle_template id b material m radius 0.001\n"
+         "particle_distribution id d templates {b} fractions {1}\n"
+         "region id fill type block low (0,0,0) high (0.02,0.02,0.03)\n"
+         "insertion mode pack region fill particle_distribution d target_particle_count " + std::to_string(n) + " seed 3\n"
+         "enable_gravity\n"
+         "simulation_timestep 1e-5\n" + tail;
+}
+}  // namespace
+
+TEST(CliCheckpoint, ResumeContinuesTheStoredDeck) {
+  const fs::path d = tempDir("resume");
+  std::ofstream(d / "straight.in") << deck(300, "simulate time_steps 800\n");
+  std::ofstream(d / "split.in") << deck(300, "simulate time_steps 300\nwrite_restart half.h5\nsimulate time_steps 500\n");
+  ASSERT_EQ(run("run " + (d / "straight.in").string() + " --quiet --out " + (d / "a").string()).code, 0);
+  ASSERT_EQ(run("run " + (d / "split.in").string() + " --quiet --out " + (d / "b").string()).code, 0);
+  ASSERT_TRUE(fs::exists(d / "b" / "half.h5"));
+  // No deck given: the rest of the stored deck (simulate 500) runs.
+  const Result r = run("resume " + (d / "b" / "half.h5").string() + " --quiet --out " + (d / "c").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(summaryChecksum(d / "c"), summaryChecksum(d / "a"));
+  EXPECT_EQ(summaryChecksum(d / "b"), summaryChecksum(d / "a"));
+  // --steps runs exactly that many steps from the checkpoint.
+  ASSERT_EQ(run("resume " + (d / "b" / "half.h5").string() + " --steps 100 --quiet --out " + (d / "e").string()).code, 0);
+  std::stringstream js;
+  js << std::ifstream(d / "e" / "summary.json").rdbuf();
+  EXPECT_NE(js.str().find("\"step\": 400"), std::string::npos) << js.str();
+
+  const Result info = run("info " + (d / "b" / "half.h5").string());
+  EXPECT_EQ(info.code, 0) << info.output;
+  for (const char* w : {"format version 1", "step 300", "300 particles", "x (3", "force"}) EXPECT_NE(info.output.find(w), std::string::npos) << w << "\n" << info.output;
+}
+
+TEST(CliCheckpoint, BrokenFilesAreInputErrors) {
+  const fs::path d = tempDir("broken");
+  std::ofstream(d / "text.h5") << "this is not HDF5\n";
+  Result r = run("resume " + (d / "text.h5").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("text.h5"), std::string::npos) << r.output;
+  r = run("info " + (d / "missing.h5").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("missing.h5"), std::string::npos) << r.output;
+  // A checkpoint cut in half.
+  std::ofstream(d / "run.in") << deck(200, "simulate time_steps 10\nwrite_restart full.h5\n");
+  ASSERT_EQ(run("run " + (d / "run.in").string() + " --quiet --out " + d.string()).code, 0);
+  fs::copy_file(d / "full.h5", d / "half.h5");
+  fs::resize_file(d / "half.h5", fs::file_size(d / "full.h5") / 2);
+  r = run("resume " + (d / "half.h5").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("half.h5"), std::string::npos) << r.output;
+}
+
+TEST(CliCheckpoint, SigtermWritesACheckpointAndKill9LeavesNoTornFile) {
+  const fs::path d = tempDir("signals");
+  std::ofstream(d / "long.in") << deck(600, "restart every_time 0.0005 file cp_%s.h5 keep 3\nsimulate time_steps 2000000\n");
+  for (int sig : {SIGTERM, SIGKILL}) {
+    const fs::path out = d / (sig == SIGTERM ? "term" : "kill");
+    fs::create_directories(out);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string deckPath = (d / "long.in").string(), outPath = out.string();
+      execl(MELTDEM_BINARY_PATH, MELTDEM_BINARY_PATH, "run", deckPath.c_str(), "--quiet", "--out", outPath.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    kill(pid, sig);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (sig == SIGTERM) {
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << status;
+    }
+    int checkpoints = 0;
+    for (const auto& e : fs::directory_iterator(out)) {
+      if (e.path().extension() != ".h5") continue;
+      ++checkpoints;
+      // Every complete-named file is a whole checkpoint: info reads it.
+      const Result r = run("info " + e.path().string());
+      EXPECT_EQ(r.code, 0) << e.path() << "\n" << r.output;
+    }
+    EXPECT_GT(checkpoints, 0);
+    if (sig == SIGTERM) {
+      bool interrupted = false;
+      for (const auto& e : fs::directory_iterator(out))
+        interrupted = interrupted || e.path().filename().string().rfind("interrupted_", 0) == 0;
+      EXPECT_TRUE(interrupted) << "no final checkpoint after SIGTERM";
+    }
+  }
+}
