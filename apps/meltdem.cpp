@@ -135,6 +135,11 @@ int version() {
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// Open MPI keeps allocations alive until exit; they are not ours to report.
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   meltdem::installInterruptHandler();

@@ -11,6 +11,7 @@ target_include_directories(meltdem_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 set(MELTDEM_TEST_ENV
   "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
 # Where tests find the program and the example decks.
 target_compile_definitions(meltdem_test_main PUBLIC
   MELTDEM_BINARY_PATH="$<TARGET_FILE:meltdem>" MELTDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

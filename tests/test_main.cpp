@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+// Open MPI keeps allocations alive until exit; they are not ours to report.
+extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
+#endif
+
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
