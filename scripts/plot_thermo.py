@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plot columns of a meltdem thermo.csv against time into a PNG.
 
     scripts/plot_thermo.py OUT/thermo.csv COLUMN [COLUMN ...] [-o plot.png] [--title T]

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "core/errors.hpp"
@@ -198,10 +199,6 @@ void HeatTransfer::updateConductances(const ParticleStore& s, Comm& comm, const 
     double h = sumH_[static_cast<std::size_t>(i)];
     for (std::size_t w = 0; w < nw; ++w) h += wallH_[static_cast<std::size_t>(i) * nw + w];
     if (h > 0) limit = std::min(limit, outerCapacity(s, i) / h);
-    if (shell() && cfg_.shellSolver == cmd::ShellSolver::Explicit) {
-      const thermal::ShellParams p = shellParams(s, i);
-      limit = std::min(limit, thermal::shellExplicitStabilityLimit(p, convectionHA(s, i), p.n));
-    }
   }
   double glimit = kInf;
   MPI_Allreduce(&limit, &glimit, 1, MPI_DOUBLE, MPI_MIN, comm.mpi());
@@ -248,6 +245,26 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
   const double tmax = plausibleMaximum();
   for (int i = 0; i < n && bad_ < 0; ++i)
     if (!(T[i] >= 0 && T[i] <= tmax)) bad_ = i;
+}
+
+void HeatTransfer::checkExplicitShells(const ParticleStore& s, MPI_Comm comm, double dt) const {
+  if (!shell() || cfg_.shellSolver != cmd::ShellSolver::Explicit) return;
+  double limit = kInf;
+  for (int i = 0; i < s.nOwned(); ++i) {
+    const thermal::ShellParams p = shellParams(s, i);
+    limit = std::min(limit, thermal::shellExplicitStabilityLimit(p, convectionHA(s, i), p.n));
+  }
+  double g = kInf;
+  MPI_Allreduce(&limit, &g, 1, MPI_DOUBLE, MPI_MIN, comm);
+  if (dt > g) {
+    char b[512];
+    std::snprintf(b, sizeof b,
+                  "shell_solver explicit with %d shells is stable only for time steps below %.3g s, but the time step is %.3g s",
+                  cfg_.numberOfShells, g, dt);
+    throw InputError(cfg_.loc, b,
+                     "use shell_solver implicit (backward Euler, unconditionally stable), fewer shells, or a time step below " +
+                         std::to_string(g) + " s");
+  }
 }
 
 double HeatTransfer::plausibleMaximum() const {

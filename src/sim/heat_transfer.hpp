@@ -65,6 +65,9 @@ class HeatTransfer {
                           const ContactForces& contacts, const MaterialTable& mats);
   void integrate(ParticleStore& store, Comm& comm, const NeighborList& list, double dt);
 
+  // The explicit shell solver's exact stability limit is checked before a run starts: a
+  // time step above it is refused with the limit and the remedy (collective).
+  void checkExplicitShells(const ParticleStore& store, MPI_Comm comm, double dt) const;
   // Explicit conduction limit of the current contacts (global min, s; +inf without contacts).
   double stabilityLimit() const { return lastLimit_; }
   int subSteps() const { return lastSubSteps_; }

@@ -95,6 +95,7 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   MPI_Allreduce(&rmax, &g, 1, MPI_DOUBLE, MPI_MAX, mpi_);
   rmax = g;
   skinUsed_ = skin_ ? *skin_ : (rmax > 0 ? 0.5 * rmax : 1e-3);
+  if (heat_) heat_->checkExplicitShells(store_, mpi_, dt_);
   if (!started_) {
     checkTimestep(loc);
     validateStatusColumns();
