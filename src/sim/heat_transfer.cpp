@@ -8,6 +8,7 @@
 #include "core/errors.hpp"
 #include "thermal/conductance.hpp"
 #include "thermal/convection.hpp"
+#include "melting/phase_change.hpp"
 #include "thermal/uniform_model.hpp"
 
 namespace meltdem {
@@ -64,7 +65,56 @@ double HeatTransfer::capacity(const ParticleStore& s, int i) const {
 
 thermal::ShellParams HeatTransfer::shellParams(const ParticleStore& s, int i) const {
   const auto m = static_cast<std::size_t>(s.material()[i]);
-  return {cfg_.numberOfShells, s.radius()[i], k_[m], rho_[m], c_[m]};
+  // The shell grid lives on the initial radius (the seed); it shrinks only with melting.
+  const double R0 = fR0_ >= 0 ? s.col<double>(fR0_)[i] : s.radius()[i];
+  return {cfg_.numberOfShells, R0, k_[m], rho_[m], c_[m]};
+}
+
+int HeatTransfer::activeCellsOf(const ParticleStore& s, int i) const {
+  if (!melt_) return cfg_.numberOfShells;
+  return melting::activeCells(s.radius()[i], s.col<double>(fR0_)[i], cfg_.numberOfShells);
+}
+
+void HeatTransfer::enableMelting(const cmd::EnableParticleMelting& cfg, const std::vector<cmd::MaterialProperties>& materials,
+                                 ParticleStore& s) {
+  std::vector<Diagnostic> missing;
+  for (const auto& m : materials) {
+    if (!m.latentHeat)
+      missing.push_back({cfg.loc, "material '" + m.name + "' has no latentHeat, which melting needs",
+                         "add latentHeat L (J/kg) to material_properties " + m.name + " at " + m.loc.str()});
+    if (!m.Tmelt)
+      missing.push_back({cfg.loc, "material '" + m.name + "' has no Tmelt, which melting needs",
+                         "add Tmelt T (K) to material_properties " + m.name + " at " + m.loc.str()});
+    L_.push_back(m.latentHeat.value_or(1));
+    Tmelt_.push_back(m.Tmelt.value_or(1e300));
+  }
+  if (!missing.empty()) throw InputError(missing);
+  melt_ = cfg;
+  fR0_ = s.addField({"initial_radius", FieldType::Double, 1, kMigrate | kCheckpoint});
+  // Radii and masses change every step: contacts on other ranks must see them.
+  s.addField({"radius", FieldType::Double, 1, kForward});
+  s.addField({"mass", FieldType::Double, 1, kForward});
+  for (int i = 0; i < s.nOwned(); ++i) {
+    s.col<double>(fR0_)[i] = s.radius()[i];
+    massRefLocal_ += s.mass()[i];
+  }
+}
+
+bool HeatTransfer::belowMinimum(double r) const {
+  if (melt_->minimumRadius) return r < *melt_->minimumRadius;
+  return 4.0 / 3.0 * M_PI * r * r * r < melt_->minimumVolume.value_or(0.0);
+}
+
+void HeatTransfer::checkMinimumSize(const ParticleStore& s, MPI_Comm comm) const {
+  if (!melt_) return;
+  int small = 0;
+  for (int i = 0; i < s.nOwned(); ++i) small += belowMinimum(s.radius()[i]) ? 1 : 0;
+  int g = 0;
+  MPI_Allreduce(&small, &g, 1, MPI_INT, MPI_SUM, comm);
+  if (g > 0)
+    throw InputError(melt_->loc, std::to_string(g) + " particle(s) are already below the deletion threshold (" +
+                                     std::string(melt_->minimumRadius ? "minimum_radius" : "minimum_volume") + ") before melting",
+                     "lower the threshold below the smallest particle's size");
 }
 
 double HeatTransfer::outerCapacity(const ParticleStore& s, int i) const {
@@ -76,11 +126,15 @@ double HeatTransfer::outerCapacity(const ParticleStore& s, int i) const {
 double HeatTransfer::particleEnergy(const ParticleStore& s, int i) const {
   if (!shell()) return capacity(s, i) * s.col<double>(fT_)[i];
   const thermal::ShellParams p = shellParams(s, i);
-  return thermal::shellThermalEnergy(p, s.col<double>(fShell_) + static_cast<std::size_t>(i) * p.n, p.n);
+  return thermal::shellThermalEnergy(p, s.col<double>(fShell_) + static_cast<std::size_t>(i) * p.n, activeCellsOf(s, i));
 }
 
 void HeatTransfer::initParticle(ParticleStore& s, int i) {
   s.col<double>(fT_)[i] = cfg_.initialParticleTemperature;
+  if (melt_) {
+    s.col<double>(fR0_)[i] = s.radius()[i];
+    massRefLocal_ += s.mass()[i];
+  }
   if (shell())
     std::fill_n(s.col<double>(fShell_) + static_cast<std::size_t>(i) * cfg_.numberOfShells, cfg_.numberOfShells,
                 cfg_.initialParticleTemperature);
@@ -223,6 +277,7 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
     heatRates(s, list);
     T = s.col<double>(fT_);
     for (int i = 0; i < n; ++i) {
+      if (s.mass()[i] <= 0) continue;  // melted away in an earlier sub-step; removed below
       const double q = q_[static_cast<std::size_t>(i)];
       const double hA = convectionHA(s, i);
       double conv = 0;
@@ -230,16 +285,66 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
         const thermal::UniformStep u = thermal::uniformStep(capacity(s, i), T[i], q, hA, Tf, h);
         T[i] = u.T;
         conv = u.convectiveHeat;
+        if (melt_) meltUniform(s, i);
       } else {
         const thermal::ShellParams p = shellParams(s, i);
         double* cells = s.col<double>(fShell_) + static_cast<std::size_t>(i) * p.n;
-        if (cfg_.shellSolver == cmd::ShellSolver::Implicit) thermal::shellStepImplicit(p, cells, p.n, q, hA, Tf, h, work_.data(), &conv);
-        else thermal::shellStepExplicit(p, cells, p.n, q, hA, Tf, h, work_.data(), &conv);
-        T[i] = thermal::shellSurfaceTemperature(p, cells, p.n, q, hA, Tf);
+        const int a = activeCellsOf(s, i);
+        double qSolve = q, hASolve = hA, melted = 0;
+        const auto mat = static_cast<std::size_t>(s.material()[i]);
+        if (melt_ && cells[a - 1] >= Tmelt_[mat]) {
+          // The surface is at the melting point: the seed's rate, mdot = 4 pi r^2 / L
+          // (-k dT/dr + qdot), with the fluid's heat at Ts = Tmelt; what melting uses
+          // leaves the heat rate of the shell solve (energy conservation's sign).
+          const double qConv = hA * (Tf - Tmelt_[mat]);
+          const double P = melting::meltingPower(s.radius()[i], p.k, thermal::shellSurfaceGradient(p, cells, a), q + qConv);
+          if (P > 0) {
+            melted = std::min(s.mass()[i], P * h / L_[mat]);
+            qSolve = q + qConv - melted * L_[mat] / h;
+            hASolve = 0;
+            conv = h * qConv;
+          }
+        }
+        double convSolve = 0;
+        if (cfg_.shellSolver == cmd::ShellSolver::Implicit) thermal::shellStepImplicit(p, cells, a, qSolve, hASolve, Tf, h, work_.data(), &convSolve);
+        else thermal::shellStepExplicit(p, cells, a, qSolve, hASolve, Tf, h, work_.data(), &convSolve);
+        conv += convSolve;
+        if (melt_) {
+          // Superheat of the front cell melts too (seed eq. 2 in the shell model).
+          const double Vf = thermal::shellCellVolume(p, a - 1);
+          if (cells[a - 1] > Tmelt_[mat]) {
+            const double more = std::min(s.mass()[i] - melted, p.rho * p.c * Vf * (cells[a - 1] - Tmelt_[mat]) / L_[mat]);
+            cells[a - 1] -= more * L_[mat] / (p.rho * p.c * Vf);
+            melted += more;
+          }
+          if (melted > 0) {
+            s.mass()[i] -= melted;
+            s.radius()[i] = melting::radiusFromMass(s.mass()[i], p.rho);
+            moltenLocal_ += melted;
+            liquidEnergyLocal_ += melted * L_[mat];
+            // Cells left outside the shrunken radius hand their heat to the liquid and
+            // are overwritten by the melting temperature (the seed).
+            const int a2 = std::max(1, activeCellsOf(s, i));
+            for (int k = a2; k < a; ++k) {
+              liquidEnergyLocal_ += p.rho * p.c * thermal::shellCellVolume(p, k) * cells[k];
+              cells[k] = Tmelt_[mat];
+            }
+          }
+        }
+        T[i] = thermal::shellSurfaceTemperature(p, cells, std::max(1, activeCellsOf(s, i)), qSolve, hASolve, Tf);
       }
       heatInLocal_ += h * ext_[static_cast<std::size_t>(i)] + conv;
     }
   }
+  // Remnants below the threshold leave the run with their mass and heat booked.
+  doomed_.clear();
+  if (melt_)
+    for (int i = 0; i < n; ++i)
+      if (belowMinimum(s.radius()[i])) {
+        doomed_.push_back(i);
+        removedMassLocal_ += s.mass()[i];
+        removedEnergyLocal_ += particleEnergy(s, i);
+      }
   // Plausibility: a temperature that is not finite, negative or absurd stops the run.
   bad_ = -1;
   const double tmax = plausibleMaximum();
@@ -267,6 +372,18 @@ void HeatTransfer::checkExplicitShells(const ParticleStore& s, MPI_Comm comm, do
   }
 }
 
+void HeatTransfer::meltUniform(ParticleStore& s, int i) {
+  const auto mat = static_cast<std::size_t>(s.material()[i]);
+  double* T = s.col<double>(fT_);
+  const melting::UniformMelt u = melting::uniformMelt(s.mass()[i], c_[mat], L_[mat], Tmelt_[mat], T[i]);
+  if (u.melted <= 0) return;
+  T[i] = u.T;
+  s.mass()[i] -= u.melted;
+  s.radius()[i] = melting::radiusFromMass(s.mass()[i], rho_[mat]);
+  moltenLocal_ += u.melted;
+  liquidEnergyLocal_ += u.liquidHeat;
+}
+
 double HeatTransfer::plausibleMaximum() const {
   return cfg_.maximumParticleTemperature ? 10 * *cfg_.maximumParticleTemperature : 1e5;
 }
@@ -275,6 +392,10 @@ HeatBooks HeatTransfer::books(MPI_Comm comm, const ParticleStore& s) const {
   const int n = s.nOwned();
   const double* T = s.col<double>(fT_);
   double local[4] = {0, heatInLocal_, referenceLocal_, 0};
+  double meltLocal[6] = {0, moltenLocal_, removedMassLocal_, massRefLocal_, liquidEnergyLocal_, removedEnergyLocal_};
+  for (int i = 0; i < n; ++i) meltLocal[0] += s.mass()[i];
+  double meltG[6];
+  MPI_Allreduce(meltLocal, meltG, 6, MPI_DOUBLE, MPI_SUM, comm);
   double mn = kInf, mx = -kInf;
   for (int i = 0; i < n; ++i) {
     local[0] += particleEnergy(s, i);
@@ -296,6 +417,14 @@ HeatBooks HeatTransfer::books(MPI_Comm comm, const ParticleStore& s) const {
   b.meanT = gcnt > 0 ? g[3] / gcnt : 0;
   b.minT = gcnt > 0 ? gmn : 0;
   b.maxT = gcnt > 0 ? gmx : 0;
+  if (melt_) {
+    b.particleMass = meltG[0];
+    b.moltenMass = meltG[1];
+    b.removedMass = meltG[2];
+    b.massReference = meltG[3];
+    b.liquidEnergy = meltG[4];
+    b.removedEnergy = meltG[5];
+  }
   return b;
 }
 

@@ -33,7 +33,15 @@ namespace meltdem {
 struct HeatBooks {
   double thermalEnergy = 0, heatIn = 0, reference = 0;
   double meanT = 0, minT = 0, maxT = 0;
-  double energyError() const { return reference != 0 ? (thermalEnergy - reference - heatIn) / reference : 0; }
+  // Melting (zero without it): masses in kg, energies in J.
+  double particleMass = 0, moltenMass = 0, removedMass = 0, massReference = 0;
+  double liquidEnergy = 0, removedEnergy = 0;
+  double energyError() const {
+    return reference != 0 ? (thermalEnergy + liquidEnergy + removedEnergy - reference - heatIn) / reference : 0;
+  }
+  double massError() const {
+    return massReference != 0 ? (particleMass + moltenMass + removedMass - massReference) / massReference : 0;
+  }
 };
 
 class HeatTransfer {
@@ -46,6 +54,17 @@ class HeatTransfer {
   const std::string& id() const { return cfg_.id; }
   bool shell() const { return cfg_.internalModel == cmd::InternalTemperatureModel::Shell; }
   void setFluid(const cmd::EnableCfdCoupling& fluid) { fluid_ = fluid; }
+  // enable_particle_melting: needs latentHeat and Tmelt on every material (InputError at
+  // the command otherwise). Registers the initial radius (checkpointed) and forwards radius
+  // and mass to ghosts, which change every step.
+  void enableMelting(const cmd::EnableParticleMelting& cfg, const std::vector<cmd::MaterialProperties>& materials,
+                     ParticleStore& store);
+  bool melting() const { return melt_.has_value(); }
+  // Particles that fell below minimum_volume / minimum_radius this step (owned indices);
+  // the caller removes them, after bookRemoval-free accounting done here.
+  const std::vector<int>& doomed() const { return doomed_; }
+  // A particle created smaller than the deletion threshold is an input error (collective).
+  void checkMinimumSize(const ParticleStore& store, MPI_Comm comm) const;
   void disableParticleConduction() { particleConduction_ = false; }
 
   // A new owned particle i starts at the initial temperature (booked into the reference).
@@ -85,9 +104,17 @@ class HeatTransfer {
     heatInLocal_ = heatIn;
     referenceLocal_ = reference;
   }
+  void setMeltBooks(double molten, double removedMass, double removedEnergy, double liquidEnergy, double massRef) {
+    moltenLocal_ = molten;
+    removedMassLocal_ = removedMass;
+    removedEnergyLocal_ = removedEnergy;
+    liquidEnergyLocal_ = liquidEnergy;
+    massRefLocal_ = massRef;
+  }
 
  private:
   double capacity(const ParticleStore& store, int i) const;         // m c
+  int activeCellsOf(const ParticleStore& store, int i) const;       // shells holding solid
   double outerCapacity(const ParticleStore& store, int i) const;    // of the cell contacts heat
   double particleEnergy(const ParticleStore& store, int i) const;
   thermal::ShellParams shellParams(const ParticleStore& store, int i) const;
@@ -96,7 +123,14 @@ class HeatTransfer {
                     const MaterialTable& mats);
   void heatRates(ParticleStore& store, const NeighborList& list);
 
+  bool belowMinimum(double r) const;
+  void meltUniform(ParticleStore& s, int i);
   cmd::EnableHeatTransfer cfg_;
+  std::optional<cmd::EnableParticleMelting> melt_;
+  std::vector<double> L_, Tmelt_;  // per material (melting)
+  FieldId fR0_ = -1;
+  std::vector<int> doomed_;
+  double moltenLocal_ = 0, removedMassLocal_ = 0, removedEnergyLocal_ = 0, liquidEnergyLocal_ = 0, massRefLocal_ = 0;
   std::optional<cmd::EnableCfdCoupling> fluid_;
   bool particleConduction_ = true;
   std::vector<double> k_, c_, rho_;  // per material

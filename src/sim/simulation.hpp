@@ -106,6 +106,8 @@ class Simulation {
   // schedule untouched, so runs split by simulate commands or restarts stay bitwise equal.
   void rebuild(bool scheduled);
   void invalidateList();
+  // Removes the particles melting left below the threshold (collective).
+  void removeMelted();
   // Moves the cut planes to even out the work when it is unbalanced beyond the threshold.
   void balanceLoad();
   void computeForces();
@@ -163,6 +165,7 @@ class Simulation {
   std::int64_t step_ = 0;
   std::int64_t maxIdSeen_ = 0;
   std::int64_t lostParticles_ = 0;
+  std::int64_t meltedAway_ = 0;
   std::int64_t rebuilds_ = 0;
   double maxOverlapRatio_ = 0;
   bool overlapWarned_ = false;

@@ -62,6 +62,13 @@ void Simulation::writeRestart(const std::string& path) {
     const HeatBooks b = heat_->books(mpi_, store_);
     st.reals["heat_in"] = {b.heatIn};
     st.reals["heat_reference"] = {b.reference};
+    if (heat_->melting()) {
+      st.reals["molten_mass"] = {b.moltenMass};
+      st.reals["removed_mass"] = {b.removedMass};
+      st.reals["removed_energy"] = {b.removedEnergy};
+      st.reals["liquid_energy"] = {b.liquidEnergy};
+      st.reals["mass_reference"] = {b.massReference};
+    }
   }
   // Cut planes: a resume on the same rank count continues with the balanced decomposition.
   for (int a = 0; a < 3; ++a) st.reals["cuts_" + std::string(1, static_cast<char>('x' + a))] = comm_->decomposition().cuts(a);
@@ -105,7 +112,13 @@ void Simulation::loadRestart(const std::string& path, const SourceLoc& loc) {
   nextRestartTime_ = scalar(st, "next_restart_time");
   nextDumpTime_ = scalar(st, "next_dump_time");
   maxOverlapRatio_ = scalar(st, "max_overlap_ratio");
-  if (heat_) heat_->setBooks(rank_ == 0 ? scalar(st, "heat_in") : 0.0, rank_ == 0 ? scalar(st, "heat_reference") : 0.0);
+  if (heat_) {
+    const double own = rank_ == 0 ? 1.0 : 0.0;  // the totals go to rank 0
+    heat_->setBooks(own * scalar(st, "heat_in"), own * scalar(st, "heat_reference"));
+    if (heat_->melting())
+      heat_->setMeltBooks(own * scalar(st, "molten_mass"), own * scalar(st, "removed_mass"), own * scalar(st, "removed_energy"),
+                          own * scalar(st, "liquid_energy"), own * scalar(st, "mass_reference"));
+  }
   Decomposition& d = comm_->decomposition();
   bool sameGrid = r.writtenOnRanks == nranks_;
   for (int a = 0; a < 3 && sameGrid; ++a) {

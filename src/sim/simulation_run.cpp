@@ -96,6 +96,7 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   rmax = g;
   skinUsed_ = skin_ ? *skin_ : (rmax > 0 ? 0.5 * rmax : 1e-3);
   if (heat_) heat_->checkExplicitShells(store_, mpi_, dt_);
+  if (heat_) heat_->checkMinimumSize(store_, mpi_);
   if (!started_) {
     checkTimestep(loc);
     validateStatusColumns();
@@ -143,6 +144,7 @@ void Simulation::checkTimestep(const SourceLoc& loc) {
   }
   const double vImpact = std::max(2 * gv, fall);
   for (int i = 0; i < store_.nOwned(); ++i) {
+    if (store_.fixedFlag()[i]) continue;  // a fixed particle neither vibrates nor impacts
     const auto& m = materials_->materials[static_cast<std::size_t>(store_.material()[i])];
     const double r = store_.radius()[i];
     tRay = std::min(tRay, contact::rayleighTime(r, m.density, m.youngsModulus, m.poissonsRatio));
@@ -234,6 +236,7 @@ HeatBooks Simulation::heatBooks() const { return heat_ ? heat_->books(mpi_, stor
 
 void Simulation::validateStatusColumns() {
   static const char* kHeat[] = {"thermal_energy", "mean_temperature", "min_temperature", "max_temperature", "heat_in", "energy_error"};
+  static const char* kMelt[] = {"molten_mass", "removed_mass", "liquid_mass", "solidified_mass", "mass_error"};
   for (const auto& col : statusColumns_) {
     if (col.rfind("id_", 0) != 0) continue;
     const auto dot = col.find('.');
@@ -244,9 +247,10 @@ void Simulation::validateStatusColumns() {
                        heat_ ? "the heat transfer id is '" + heat_->id() + "'" : "add enable_heat_transfer ... id " + id);
     bool known = false;
     for (const char* m : kHeat) known = known || member == m;
+    for (const char* m : kMelt) known = known || (member == m && heat_->melting());
     if (!known)
-      throw InputError(statusLoc_, "status_style column '" + col + "' is not available in this build",
-                       "melting values (molten_mass, ...) land with particle melting");
+      throw InputError(statusLoc_, "status_style column '" + col + "' needs enable_particle_melting",
+                       "add enable_particle_melting minimum_volume V after enable_heat_transfer");
   }
   // The CSV log carries the heat books whenever heat transfer is on.
   if (heat_)
@@ -254,6 +258,26 @@ void Simulation::validateStatusColumns() {
       const std::string col = "id_" + heat_->id() + "." + m;
       if (std::find(statusColumns_.begin(), statusColumns_.end(), col) == statusColumns_.end()) statusColumns_.push_back(col);
     }
+  if (heat_ && heat_->melting())
+    for (const char* m : kMelt) {
+      const std::string col = "id_" + heat_->id() + "." + m;
+      if (std::find(statusColumns_.begin(), statusColumns_.end(), col) == statusColumns_.end()) statusColumns_.push_back(col);
+    }
+}
+
+void Simulation::removeMelted() {
+  // Deletion is a per-particle rule on the owner; ghosts elsewhere go with the rebuild.
+  const std::vector<int>& doomed = heat_->doomed();
+  int local = static_cast<int>(doomed.size()), global = 0;
+  MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_SUM, mpi_);
+  if (global == 0) return;
+  invalidateList();
+  std::vector<char> remove(static_cast<std::size_t>(store_.nOwned()), 0);
+  for (int i : doomed) remove[static_cast<std::size_t>(i)] = 1;
+  for (int i : doomed) history_.drop(store_.id()[i]);
+  store_.removeOwned(remove);
+  meltedAway_ += global;
+  rebuild(false);
 }
 
 double Simulation::imbalance() const { return imbalanceFactor(mpi_, store_.nOwned()); }
@@ -402,6 +426,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
         << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities";
       failEverywhere(true, s.str());
     }
+    if (heat_ && heat_->melting()) removeMelted();
     if (balance_ && balance_->every > 0 && step_ % balance_->every == 0) balanceLoad();
     periodicOutputs();
     if (time_ + 1e-12 * dt_ >= nextLogTime_ || k + 1 == nSteps) writeThermo(k + 1 == nSteps);
@@ -456,6 +481,11 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
     else if (heat_ && col == "id_" + heat_->id() + ".max_temperature") val = hb.maxT;
     else if (heat_ && col == "id_" + heat_->id() + ".heat_in") val = hb.heatIn;
     else if (heat_ && col == "id_" + heat_->id() + ".energy_error") val = hb.energyError();
+    else if (heat_ && col == "id_" + heat_->id() + ".molten_mass") val = hb.moltenMass;
+    else if (heat_ && col == "id_" + heat_->id() + ".removed_mass") val = hb.removedMass;
+    else if (heat_ && col == "id_" + heat_->id() + ".liquid_mass") val = hb.moltenMass;  // no solidification yet
+    else if (heat_ && col == "id_" + heat_->id() + ".solidified_mass") val = 0;
+    else if (heat_ && col == "id_" + heat_->id() + ".mass_error") val = hb.massError();
     out.emplace_back(col, val);
   }
   return out;

@@ -153,8 +153,13 @@ void Simulation::apply(const cmd::Command& command) {
           [&](const cmd::Simulate& c) { simulate(c); },
           [&](const cmd::EnableHeatTransfer& c) { enableHeat(c); },
           [&](const cmd::EnableParticleMelting& c) {
-            throw InputError(c.loc, "enable_particle_melting is not yet available in this build",
-                             "particle melting lands with issue 5");
+            if (!heat_) throw InputError(c.loc, "enable_particle_melting needs enable_heat_transfer before it");
+            if (c.enableLiquidSolidification)
+              notYet(c.loc, "enable_liquid_solidification yes", "the liquid cells of the builtin fluid (issue 5, second part)");
+            invalidateList();
+            forcesValid_ = false;
+            heat_->enableMelting(c, materialProps_, store_);
+            if (c.disableConduction) heat_->disableParticleConduction();
           },
           [&](const cmd::Processors& c) { processors_ = c; },
           [&](const cmd::Balance& c) { balance_ = c; },

@@ -1,0 +1,35 @@
+#pragma once
+// Melting of one particle (seed: enable_particle_melting), as pure functions. Energy
+// conservation settles the seed's signs (DESIGN.md §4): heat used to melt is removed from
+// the heat rate that warms the particle, q_eff = q - L dm/dt with dm/dt >= 0 the melting
+// rate (the seed writes q^{n+1} = q^n - L (m^{n+1} - m^n)/dt with m^{n+1} < m^n, which
+// would heat the particle by its own melting).
+//
+// Books: molten mass leaves the particle at Tmelt carrying c Tmelt + L per kg; the particle
+// keeps m c Tmelt. A particle that melts completely in a step leaves its remaining
+// superheat with the liquid.
+namespace meltdem::melting {
+
+struct UniformMelt {
+  double melted = 0;     // kg melted this step (<= m)
+  double T = 0;          // particle temperature afterwards
+  double liquidHeat = 0; // J that went with the melt: melted (c Tmelt + L) + superheat if all melted
+};
+
+// Uniform model, after the thermal update to temperature T (seed eqs. 1 and 2 combined):
+// the superheat m c (T - Tmelt) melts m c (T - Tmelt) / L, and T returns to Tmelt.
+UniformMelt uniformMelt(double m, double c, double L, double Tmelt, double T);
+
+// Radius of a sphere of mass m and density rho.
+double radiusFromMass(double m, double rho);
+
+// Shell model: the number of grid cells (equal thickness R0/n) that hold solid when the
+// radius is r: the cell containing the surface counts (>= 1 while r > 0).
+int activeCells(double r, double R0, int n);
+
+// Shell model, seed: mdot = 4 pi r^2 / L (-k dT/dr + qdot): the power available for
+// melting at the surface, given the heat arriving from outside (W) and the surface
+// gradient of the last two grid points inside (K/m, positive when T rises outward).
+double meltingPower(double r, double k, double surfaceGradient, double externalHeat);
+
+}  // namespace meltdem::melting
