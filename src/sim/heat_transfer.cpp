@@ -150,7 +150,11 @@ void HeatTransfer::setTemperature(ParticleStore& s, int i, double T) {
 
 void HeatTransfer::setHeatSource(ParticleStore& s, int i, double watts) { s.col<double>(fSource_)[i] = watts; }
 
-void HeatTransfer::bookRemoval(const ParticleStore& s, int i) { referenceLocal_ -= particleEnergy(s, i); }
+void HeatTransfer::bookRemoval(const ParticleStore& s, int i) {
+  // A particle that leaves through a fixed boundary takes its heat and mass out of the run.
+  referenceLocal_ -= particleEnergy(s, i);
+  if (melt_) massRefLocal_ -= s.mass()[i];
+}
 
 double HeatTransfer::convectionHA(const ParticleStore& s, int i) const {
   if (!fluid_) return 0;

@@ -176,6 +176,7 @@ class Simulation {
   std::int64_t runStartStep_ = 0, runEndStep_ = 0;
   double runStartWall_ = 0;
   std::unique_ptr<std::ofstream> thermoCsv_;
+  std::vector<std::string> csvColumns_;  // the header of the CSV being written
   Summary summary_;
 
   // Checkpoint, resume and dump state.

@@ -58,6 +58,7 @@ void Simulation::writeRestart(const std::string& path) {
   st.reals["next_restart_time"] = {nextRestartTime_};
   st.reals["next_dump_time"] = {nextDumpTime_};
   st.reals["max_overlap_ratio"] = {maxOverlapRatio_};
+  st.reals["skin"] = {skinUsed_};
   if (heat_) {
     const HeatBooks b = heat_->books(mpi_, store_);
     st.reals["heat_in"] = {b.heatIn};
@@ -112,6 +113,7 @@ void Simulation::loadRestart(const std::string& path, const SourceLoc& loc) {
   nextRestartTime_ = scalar(st, "next_restart_time");
   nextDumpTime_ = scalar(st, "next_dump_time");
   maxOverlapRatio_ = scalar(st, "max_overlap_ratio");
+  skinUsed_ = scalar(st, "skin", 0.0);
   if (heat_) {
     const double own = rank_ == 0 ? 1.0 : 0.0;  // the totals go to rank 0
     heat_->setBooks(own * scalar(st, "heat_in"), own * scalar(st, "heat_reference"));

@@ -94,20 +94,29 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   double g = 0;
   MPI_Allreduce(&rmax, &g, 1, MPI_DOUBLE, MPI_MAX, mpi_);
   rmax = g;
-  skinUsed_ = skin_ ? *skin_ : (rmax > 0 ? 0.5 * rmax : 1e-3);
+  // The skin is fixed once (it decides when rebuilds happen, and so when periodic
+  // coordinates wrap): melting radii must not change it between simulate commands.
+  if (skin_) skinUsed_ = *skin_;
+  else if (skinUsed_ <= 0) skinUsed_ = rmax > 0 ? 0.5 * rmax : 1e-3;
   if (heat_) heat_->checkExplicitShells(store_, mpi_, dt_);
   if (heat_) heat_->checkMinimumSize(store_, mpi_);
   if (!started_) {
     checkTimestep(loc);
-    validateStatusColumns();
-    if (opts_.writeFiles && rank_ == 0) {
-      thermoCsv_ = std::make_unique<std::ofstream>(std::filesystem::path(opts_.outDir) / "thermo.csv");
-      std::string header;
-      for (const auto& col : statusColumns_) header += (header.empty() ? "" : ",") + col;
-      *thermoCsv_ << header << "\n";
-    }
   } else {
     checkTimestep(loc);
+  }
+  // The columns may change between simulate commands (a later status_style or
+  // enable_heat_transfer): each set of columns gets its own CSV with its own header,
+  // thermo.csv first, then thermo_STEP.csv.
+  validateStatusColumns();
+  if (opts_.writeFiles && rank_ == 0 && statusColumns_ != csvColumns_) {
+    const std::string name = csvColumns_.empty() ? "thermo.csv" : "thermo_" + std::to_string(step_) + ".csv";
+    thermoCsv_ = std::make_unique<std::ofstream>(std::filesystem::path(opts_.outDir) / name);
+    std::string header;
+    for (const auto& col : statusColumns_) header += (header.empty() ? "" : ",") + col;
+    *thermoCsv_ << header << "\n";
+    if (!csvColumns_.empty()) log_.info("the log columns changed: " + name + " continues thermo.csv from step " + std::to_string(step_));
+    csvColumns_ = statusColumns_;
   }
   started_ = true;
   rebuild(false);

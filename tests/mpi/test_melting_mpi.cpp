@@ -1,0 +1,120 @@
+// Melting across ranks (1, 2 and 4): a bed of ice spheres on a warm floor with a warm
+// fluid melts to nothing. The molten mass, the particle count over time and the final
+// state are identical to a one-rank run; particles are deleted while they are ghosts on
+// other ranks, ranks run empty, and the mass and energy books close throughout. A
+// checkpoint taken while particles are being deleted resumes to the same end.
+#include <gtest/gtest.h>
+#include <mpi.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+
+#include "io/checkpoint.hpp"
+#include "support/deck_runner.hpp"
+
+using namespace meltdem;
+
+namespace {
+std::string deck(const std::string& model, const std::string& tail, double fluidT = 360) {
+  return "simulation_domain low (0,0,0) high (0.03,0.03,0.02)\n"
+         "boundary_conditions x periodic y periodic z fixed\n"
+         "materials {ice}\n"
+         "material_properties ice density 917 youngsModulus 5e6 poissonsRatio 0.3 coefficientRestitution 0.3 "
+         "coefficientFriction 0.5 thermalConductivity 2.2 thermalCapacity 2100 latentHeat 334000 Tmelt 273.15\n"
+         "enable_heat_transfer initial_particle_temperature 268 id heat " + model + "\n"
+         "enable_particle_melting minimum_volume 1e-11\n"
+         "enable_cfd_coupling fluid_temperature " + std::to_string(fluidT) + " heat_transfer_coefficient 10000\n"
+         "primitive_wall id floor material ice type plane normal_axis z offset 0 temperature 320\n"
+         "particle_template id s material ice radius 0.0008\n"
+         "particle_template id l material ice radius 0.0012\n"
+         "particle_distribution id d templates {s,l} fractions {0.5,0.5}\n"
+         "region id fill type block low (0,0,0) high (0.03,0.03,0.02)\n"
+         "insertion mode pack region fill particle_distribution d target_particle_count 800 seed 21\n"
+         "enable_gravity\n"
+         "simulation_timestep 2e-5\n" + tail;
+}
+
+struct Trace {
+  std::vector<std::int64_t> counts;
+};
+}  // namespace
+
+TEST(MeltingMpi, IceBedMeltsAwayIdenticallyOnAnyRankCount) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const std::string d = deck("", "simulate time 0.5\n");
+  std::vector<std::int64_t> counts;
+  auto sim = testsupport::runDeck(d, [&](const Simulation& s) {
+    if (s.step() % 2500 == 0) counts.push_back(s.globalCount());
+  }, MPI_COMM_WORLD);
+  const HeatBooks b = sim->heatBooks();
+  const std::int64_t left = sim->globalCount();  // collective: every rank calls it
+  if (rank == 0)
+    std::printf("ice bed: %lld particles left, molten %.6e kg, removed %.3e kg, mass error %.2e, energy error %.2e\n",
+                static_cast<long long>(left), b.moltenMass, b.removedMass, b.massError(), b.energyError());
+  EXPECT_EQ(left, 0) << "the bed should melt away completely";
+  EXPECT_LT(std::abs(b.massError()), 1e-12);
+  EXPECT_LT(std::abs(b.energyError()), 1e-10);
+  // Particles disappear progressively (some in between 800 and 0).
+  EXPECT_TRUE(std::any_of(counts.begin(), counts.end(), [](std::int64_t c) { return c > 0 && c < 800; }));
+
+  int same = 1;
+  if (rank == 0) {
+    std::vector<std::int64_t> ref;
+    auto one = testsupport::runDeck(d, [&](const Simulation& s) {
+      if (s.step() % 2500 == 0) ref.push_back(s.globalCount());
+    }, MPI_COMM_SELF);
+    const HeatBooks rb = one->heatBooks();
+    // Molten mass is a sum over ranks (order differs); the particle history is bitwise.
+    // (the molten mass is accumulated in per-rank partial sums of ~10^5 increments: 1e-12)
+    same = ref == counts && std::abs(rb.moltenMass - b.moltenMass) <= 1e-12 * b.moltenMass &&
+           one->summary().checksum == sim->summary().checksum;
+    if (!same) {
+      std::printf("one rank: molten %.17g vs %.17g; counts equal %d\n", rb.moltenMass, b.moltenMass, ref == counts ? 1 : 0);
+      for (std::size_t k = 0; k < ref.size() && k < counts.size(); ++k)
+        if (ref[k] != counts[k]) std::printf("  sample %zu: %lld vs %lld\n", k, static_cast<long long>(ref[k]), static_cast<long long>(counts[k]));
+    }
+  }
+  MPI_Bcast(&same, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  EXPECT_TRUE(same) << "particle counts over time or molten mass differ from one rank";
+}
+
+TEST(MeltingMpi, ShellBedCheckpointWhileDeletingResumesToTheSameEnd) {
+  int rank = 0, size = 1, pid = static_cast<int>(::getpid());
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  MPI_Bcast(&pid, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  const std::string dir = "/tmp/meltdem_meltcp_" + std::to_string(pid) + "_" + std::to_string(size);
+  if (rank == 0) std::filesystem::create_directories(dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const std::string model = "internal_temperature_model shell number_of_shells 6";
+  auto straight = testsupport::runDeck(deck(model, "simulate time_steps 30000\n"), {}, MPI_COMM_WORLD);
+  const std::string cp = dir + "/melt.h5";
+  auto first = testsupport::runDeck(deck(model, "simulate time_steps 15000\nwrite_restart " + cp + "\nsimulate time_steps 15000\n"), {},
+                                    MPI_COMM_WORLD);
+  const std::int64_t atCheckpointLeft = first->globalCount();
+  const io::CheckpointInfo info = io::inspectCheckpoint(cp);
+  io::Deck stored = io::parseDeckString(info.deck, cp, "", {});
+  RunOptions opts;
+  opts.quiet = true;
+  opts.outDir = dir;
+  opts.resumeFrom = cp;
+  auto resumed = std::make_unique<Simulation>(MPI_COMM_WORLD, std::move(stored), opts);
+  resumed->run();
+  const HeatBooks a = straight->heatBooks(), r = resumed->heatBooks();
+  const std::int64_t straightLeft = straight->globalCount(), resumedLeft = resumed->globalCount();
+  if (rank == 0)
+    std::printf("shell bed: %lld -> %lld particles (checkpoint at step 15000 with %lld in the file), molten %.6e / %.6e kg\n",
+                static_cast<long long>(800), static_cast<long long>(straightLeft),
+                static_cast<long long>(info.particles), a.moltenMass, r.moltenMass);
+  EXPECT_LT(info.particles, 800) << "no particle was deleted before the checkpoint";
+  EXPECT_GT(info.particles, straightLeft) << "no particle was deleted after the checkpoint";
+  EXPECT_EQ(resumed->summary().checksum, straight->summary().checksum);
+  EXPECT_EQ(resumedLeft, straightLeft);
+  EXPECT_NEAR(r.moltenMass, a.moltenMass, 1e-12 * a.moltenMass);
+  EXPECT_LT(std::abs(r.massError()), 1e-12);
+  EXPECT_LT(std::abs(r.energyError()), 1e-10);
+  (void)atCheckpointLeft;
+}
