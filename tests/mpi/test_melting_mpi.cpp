@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include <hdf5.h>
+
 #include "io/checkpoint.hpp"
 #include "support/deck_runner.hpp"
 
@@ -117,4 +119,31 @@ TEST(MeltingMpi, ShellBedCheckpointWhileDeletingResumesToTheSameEnd) {
   EXPECT_LT(std::abs(r.massError()), 1e-12);
   EXPECT_LT(std::abs(r.energyError()), 1e-10);
   (void)atCheckpointLeft;
+
+  // The seed: the initial radius is written to restart files; so are the molten mass and
+  // the contact histories. Read them back with the HDF5 C API.
+  if (rank == 0) {
+    const hid_t f = H5Fopen(cp.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    for (const char* name : {"/particles/initial_radius", "/particles/radius", "/particles/shell_temperature", "/contacts/history",
+                             "/state/molten_mass"})
+      EXPECT_GT(H5Lexists(f, name, H5P_DEFAULT), 0) << name;
+    const hid_t d = H5Dopen2(f, "/particles/initial_radius", H5P_DEFAULT);
+    const hid_t sp = H5Dget_space(d);
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(sp, &n, nullptr);
+    std::vector<double> r0(n);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, r0.data());
+    EXPECT_EQ(static_cast<std::int64_t>(n), info.particles);
+    for (double ri : r0) EXPECT_TRUE(ri == 0.0008 || ri == 0.0012) << ri;  // the templates' radii, unchanged by melting
+    H5Sclose(sp);
+    H5Dclose(d);
+    double molten = 0;
+    const hid_t m = H5Dopen2(f, "/state/molten_mass", H5P_DEFAULT);
+    H5Dread(m, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &molten);
+    H5Dclose(m);
+    H5Fclose(f);
+    EXPECT_GT(molten, 0);
+    EXPECT_LT(molten, a.moltenMass);
+  }
 }
