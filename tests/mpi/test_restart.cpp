@@ -108,6 +108,23 @@ TEST(Restart, ContinuesBitForBitOnAnyRankCount) {
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
   EXPECT_TRUE(ok) << "resuming on one rank differs";
+
+  // Written on all ranks, resumed on every smaller rank count (write on 4, resume on 2, 3).
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  for (int k = 2; k < size; ++k) {
+    MPI_Comm sub;
+    MPI_Comm_split(MPI_COMM_WORLD, rank < k ? 0 : MPI_UNDEFINED, rank, &sub);
+    int good = 1;
+    if (sub != MPI_COMM_NULL) {
+      auto part = resumeFrom(cp, sub, 600, dir + "/sub" + std::to_string(k));
+      good = part->summary().checksum == straightSum && temperatureHash(sub, *part) == straightT;
+      MPI_Comm_free(&sub);
+    }
+    int all = 0;
+    MPI_Allreduce(&good, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    EXPECT_TRUE(all) << "resuming on " << k << " ranks differs";
+  }
 }
 
 TEST(Restart, PeriodicCheckpointsKeepTheNewest) {
