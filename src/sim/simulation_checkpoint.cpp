@@ -52,6 +52,7 @@ void Simulation::writeRestart(const std::string& path) {
   MPI_Allreduce(&maxIdSeen_, &maxId, 1, MPI_INT64_T, MPI_MAX, mpi_);
   st.ints["max_id"] = {maxId};
   st.ints["lost_particles"] = {lostParticles_};
+  st.ints["melted_particles"] = {meltedAway_};
   st.ints["started"] = {started_ ? 1 : 0};
   st.reals["time"] = {time_};
   st.reals["next_log_time"] = {nextLogTime_};
@@ -109,6 +110,7 @@ void Simulation::loadRestart(const std::string& path, const SourceLoc& loc) {
   time_ = scalar(st, "time");
   maxIdSeen_ = integer(st, "max_id");
   lostParticles_ = integer(st, "lost_particles");
+  meltedAway_ = integer(st, "melted_particles");
   nextLogTime_ = scalar(st, "next_log_time");
   nextRestartTime_ = scalar(st, "next_restart_time");
   nextDumpTime_ = scalar(st, "next_dump_time");

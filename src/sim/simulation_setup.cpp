@@ -97,23 +97,21 @@ void Simulation::run() {
   summary_.time = time_;
   summary_.particles = globalCount();
   summary_.lostParticles = lostParticles_;
+  summary_.meltedParticles = meltedAway_;
   summary_.wallSeconds = wall_.seconds();
   summary_.maxOverlapRatio = maxOverlapRatio_;
-  std::int64_t stepsTotal = 0;
-  double psTotal = 0;
+  // Particle-steps per second over all simulate commands (wall-time weighted).
+  double particleSteps = 0, runWall = 0;
   for (const auto& r : summary_.runs) {
-    stepsTotal += r.steps;
-    psTotal += r.particleStepsPerSecond * r.wallSeconds;
+    particleSteps += r.particleStepsPerSecond * r.wallSeconds;
+    runWall += r.wallSeconds;
   }
-  double runWall = 0;
-  for (const auto& r : summary_.runs) runWall += r.wallSeconds;
-  summary_.particleStepsPerSecond = runWall > 0 ? psTotal / runWall : 0;
+  summary_.particleStepsPerSecond = runWall > 0 ? particleSteps / runWall : 0;
   summary_.checksum = stateChecksum(mpi_, store_);
   if (opts_.writeFiles && rank_ == 0) {
     std::ofstream js(std::filesystem::path(opts_.outDir) / "summary.json");
     js << summary_.toJson();
   }
-  (void)stepsTotal;
 }
 
 void Simulation::apply(const cmd::Command& command) {

@@ -21,6 +21,7 @@ std::string Summary::toJson() const {
   s += "  \"time\": " + num(time) + ",\n";
   s += "  \"particles\": " + std::to_string(particles) + ",\n";
   s += "  \"lost_particles\": " + std::to_string(lostParticles) + ",\n";
+  s += "  \"melted_particles\": " + std::to_string(meltedParticles) + ",\n";
   s += "  \"wall_s\": " + num(wallSeconds) + ",\n";
   s += "  \"particle_steps_per_s\": " + num(particleStepsPerSecond) + ",\n";
   s += "  \"max_overlap_ratio\": " + num(maxOverlapRatio) + ",\n";

@@ -21,7 +21,8 @@ struct Summary {
   std::int64_t step = 0;
   double time = 0;
   std::int64_t particles = 0;
-  std::int64_t lostParticles = 0;
+  std::int64_t lostParticles = 0;    // left through fixed boundaries
+  std::int64_t meltedParticles = 0;  // deleted below the melting threshold
   double wallSeconds = 0;
   double particleStepsPerSecond = 0;
   std::string checksum;
