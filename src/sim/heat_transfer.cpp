@@ -16,6 +16,16 @@ namespace meltdem {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A material property a module needs but the deck did not give: one diagnostic at the
+// module's command, pointing at the material's line.
+void requireProperty(std::vector<Diagnostic>& missing, const SourceLoc& at, const cmd::MaterialProperties& m,
+                     const std::optional<double>& value, const std::string& keyword, const std::string& unit,
+                     const std::string& module) {
+  if (value) return;
+  missing.push_back({at, "material '" + m.name + "' has no " + keyword + ", which " + module + " needs",
+                     "add " + keyword + " " + unit + " to material_properties " + m.name + " at " + m.loc.str()});
+}
+
 double effectiveModulus(double Ea, double va, double Eb, double vb) {
   return 1.0 / ((1 - va * va) / Ea + (1 - vb * vb) / Eb);
 }
@@ -27,15 +37,11 @@ HeatTransfer::HeatTransfer(const cmd::EnableHeatTransfer& cfg,
   std::vector<Diagnostic> missing;
   const std::size_t n = materials.size();
   for (const auto& m : materials) {
-    if (!m.thermalConductivity)
-      missing.push_back({cfg.loc, "material '" + m.name + "' has no thermalConductivity, which heat transfer needs",
-                         "add thermalConductivity K (W/(m K)) to material_properties " + m.name + " at " + m.loc.str()});
-    if (!m.thermalCapacity)
-      missing.push_back({cfg.loc, "material '" + m.name + "' has no thermalCapacity, which heat transfer needs",
-                         "add thermalCapacity C (J/(kg K)) to material_properties " + m.name + " at " + m.loc.str()});
-    if (cfg.areaCorrection && !m.youngsModulusOriginal)
-      missing.push_back({cfg.loc, "area_correction yes needs youngsModulusOriginal of material '" + m.name + "'",
-                         "add youngsModulusOriginal E (the real modulus, Pa) to material_properties " + m.name});
+    requireProperty(missing, cfg.loc, m, m.thermalConductivity, "thermalConductivity", "K (W/(m K))", "heat transfer");
+    requireProperty(missing, cfg.loc, m, m.thermalCapacity, "thermalCapacity", "C (J/(kg K))", "heat transfer");
+    if (cfg.areaCorrection)
+      requireProperty(missing, cfg.loc, m, m.youngsModulusOriginal, "youngsModulusOriginal", "E (the real modulus, Pa)",
+                      "area_correction yes");
     k_.push_back(m.thermalConductivity.value_or(0));
     c_.push_back(m.thermalCapacity.value_or(0));
     rho_.push_back(m.density);
@@ -79,12 +85,8 @@ void HeatTransfer::enableMelting(const cmd::EnableParticleMelting& cfg, const st
                                  ParticleStore& s) {
   std::vector<Diagnostic> missing;
   for (const auto& m : materials) {
-    if (!m.latentHeat)
-      missing.push_back({cfg.loc, "material '" + m.name + "' has no latentHeat, which melting needs",
-                         "add latentHeat L (J/kg) to material_properties " + m.name + " at " + m.loc.str()});
-    if (!m.Tmelt)
-      missing.push_back({cfg.loc, "material '" + m.name + "' has no Tmelt, which melting needs",
-                         "add Tmelt T (K) to material_properties " + m.name + " at " + m.loc.str()});
+    requireProperty(missing, cfg.loc, m, m.latentHeat, "latentHeat", "L (J/kg)", "melting");
+    requireProperty(missing, cfg.loc, m, m.Tmelt, "Tmelt", "T (K)", "melting");
     L_.push_back(m.latentHeat.value_or(1));
     Tmelt_.push_back(m.Tmelt.value_or(1e300));
   }

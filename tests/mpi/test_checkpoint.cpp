@@ -114,6 +114,7 @@ TEST(Checkpoint, WriteOnNReadOnOne) {
   TempDir dir;
   const std::string path = dir.file("c.h5");
   writeStandard(path);
+  ASSERT_TRUE(std::filesystem::exists(path));
   if (worldRank() == 0) expectReadsBack(MPI_COMM_SELF, path);
   MPI_Barrier(MPI_COMM_WORLD);
 }

@@ -68,6 +68,7 @@ TEST(CheckpointBench, HundredThousandParticles) {
         io::readCheckpoint(MPI_COMM_WORLD, path, back);
       }));
     }
+    EXPECT_GT(std::filesystem::file_size(path), 0u);
     if (r == 0)
       std::printf("ranks %d deflate %d: %.1f MB payload, file %.1f MB, write %.3f s (%.0f MB/s), read %.3f s (%.0f MB/s)\n",
                   p, level, mb, static_cast<double>(std::filesystem::file_size(path)) / 1e6, w, mb / w, rd, mb / rd);

@@ -17,20 +17,20 @@ std::string checksumOn(MPI_Comm comm, const std::string& deck) {
   return sim->summary().checksum;
 }
 
-void expectSameOnAnyRankCount(const std::string& deck) {
+// Checksums of the deck on all ranks of this run and on rank 0 alone.
+std::pair<std::string, std::string> parallelAndSerial(const std::string& deck) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const std::string parallel = checksumOn(MPI_COMM_WORLD, deck);
   char serial[17] = {0};
   if (rank == 0) std::strncpy(serial, checksumOn(MPI_COMM_SELF, deck).c_str(), 16);
   MPI_Bcast(serial, 17, MPI_CHAR, 0, MPI_COMM_WORLD);
-  EXPECT_EQ(parallel, std::string(serial));
-  EXPECT_EQ(parallel.size(), 16u);
+  return {parallel, std::string(serial)};
 }
 }  // namespace
 
 TEST(Determinism, PeriodicGranularGas) {
-  expectSameOnAnyRankCount(
+  const auto [parallel, serial] = parallelAndSerial(
       "simulation_domain low (0,0,0) high (0.03,0.03,0.03)\n"
       "boundary_conditions x periodic y periodic z periodic\n"
       "materials {m}\n"
@@ -45,10 +45,12 @@ TEST(Determinism, PeriodicGranularGas) {
       "velocity uniform (0.1,-0.2,0.3) (1,1,1)\n"
       "simulation_timestep 5e-6\n"
       "simulate time_steps 1500\n");
+  EXPECT_EQ(parallel.size(), 16u);
+  EXPECT_EQ(parallel, serial);
 }
 
 TEST(Determinism, SettlingBedWithWallsAndHistories) {
-  expectSameOnAnyRankCount(
+  const auto [parallel, serial] = parallelAndSerial(
       "simulation_domain low (0,0,0) high (0.04,0.02,0.04)\n"
       "boundary_conditions x fixed y periodic z fixed\n"
       "materials {glass,steel}\n"
@@ -70,6 +72,8 @@ TEST(Determinism, SettlingBedWithWallsAndHistories) {
       "enable_gravity\n"
       "simulation_timestep 1e-5\n"
       "simulate time_steps 2500\n");
+  EXPECT_EQ(parallel.size(), 16u);
+  EXPECT_EQ(parallel, serial);
 }
 
 // A run split into two simulate commands (each starts with a rebuild of the lists) ends
