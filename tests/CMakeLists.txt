@@ -47,3 +47,16 @@ foreach(src ${mpi_srcs})
       ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS mpi PROCESSORS ${np} TIMEOUT 600)
   endforeach()
 endforeach()
+
+# The quick accuracy study (scripts/verify/run.py --quick): every rung is a real run of the
+# binary; it fails when an observed order of convergence or an error leaves its stated band.
+# Debian's python3 first: it has numpy, matplotlib and h5py (a pyenv shim may not).
+find_program(MELTDEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT MELTDEM_PYTHON3)
+  find_program(MELTDEM_PYTHON3 NAMES python3 REQUIRED)
+endif()
+add_test(NAME study.quick
+  COMMAND ${MELTDEM_PYTHON3} ${CMAKE_SOURCE_DIR}/scripts/verify/run.py --quick
+          --binary $<TARGET_FILE:meltdem> --out ${CMAKE_BINARY_DIR}/verification-quick)
+set_tests_properties(study.quick PROPERTIES
+  ENVIRONMENT "${MELTDEM_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" LABELS study TIMEOUT 600)

@@ -1,0 +1,97 @@
+"""Writes a case's results: <case>.csv, <case>.png (error against wall time, log-log, one
+line per method, observed order in the legend) and the REPORT.md section that states the
+cheapest setting reaching 1 % and 0.1 % error. Nothing here runs the binary.
+"""
+import csv
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from study import observed_order  # noqa: E402
+
+FLOOR = 1e-17  # plotted in place of an error of exactly 0 (log axes)
+BASE = ["method", "param", "setting", "dt", "shells", "h", "steps", "wall_s", "total_wall_s", "process_s", "error"]
+
+
+def write_csv(path, points):
+    extra = sorted({k for p in points for k in p} - set(BASE))
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(BASE + extra)
+        for p in points:
+            w.writerow([_fmt(p.get(k, "")) for k in BASE + extra])
+
+
+def _fmt(v):
+    return repr(v) if isinstance(v, float) else v
+
+
+def order_text(case_method, pts):
+    p = observed_order(pts)
+    if p is None:
+        return "order n/a"
+    if case_method.order is None:
+        return f"slope {p:.2f} in {case_method.param} (no order expected)"
+    return f"order {p:.2f} in {'1/N' if case_method.param == 'shells' else case_method.param}"
+
+
+def plot(path, case, points):
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    for m, marker in zip(case.methods, "osd^v<>"):
+        pts = [p for p in points if p["method"] == m.label]  # ladder order, coarse to fine
+        if not pts:
+            continue
+        ax.loglog([p["wall_s"] for p in pts], [max(p["error"], FLOOR) for p in pts], marker=marker,
+                  label=f"{m.label}: {order_text(m, pts)}")
+    for level in (1e-2, 1e-3):
+        ax.axhline(level, color="grey", lw=0.6, ls=":")
+    ax.set_xlabel("wall time spent stepping, s (summary.json runs[].wall_s)")
+    ax.set_ylabel("relative error")
+    ax.set_title(case.title, fontsize=9)
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def cheapest(points, level):
+    ok = [p for p in points if p["error"] <= level]
+    return min(ok, key=lambda p: p["wall_s"]) if ok else None
+
+
+def section(case, points, broken):
+    lines = [f"## {case.title}", "", case.about, "", f"![{case.name}]({case.name}.png)", "",
+             f"Data: [{case.name}.csv]({case.name}.csv).", "",
+             "| method | observed order | expected | 1 % reached by (cheapest) | 0.1 % reached by (cheapest) |",
+             "|---|---|---|---|---|"]
+    for m in case.methods:
+        pts = [p for p in points if p["method"] == m.label]
+        if not pts:
+            continue
+        p = observed_order(pts)
+        shown = "n/a" if p is None else f"{p:.2f}"
+        if m.order is not None:
+            expected = f"[{m.order[0]}, {m.order[1]}]: {m.order_why}"
+        else:
+            expected = f"every error < {m.max_error:g}: {m.error_why}" if m.max_error else "-"
+
+        def cell(level):
+            c = cheapest(pts, level)
+            return "not reached" if c is None else f"{c['setting']} ({c['error']:.2e}, {c['wall_s']:.3f} s, {c['steps']} steps)"
+
+        lines.append(f"| {m.label} | {shown} | {expected} | {cell(1e-2)} | {cell(1e-3)} |")
+    lines.append("")
+    allpts = [p for p in points]
+    for level, name in ((1e-2, "1 %"), (1e-3, "0.1 %")):
+        c = cheapest(allpts, level)
+        lines.append(f"- Cheapest run reaching {name}: " +
+                     ("none in this ladder." if c is None else
+                      f"{c['method']}, {c['setting']} (error {c['error']:.2e}, {c['wall_s']:.3f} s)."))
+    if broken:
+        lines += ["", "**Expectations not met:**", ""] + [f"- {b}" for b in broken]
+    lines.append("")
+    return "\n".join(lines)
