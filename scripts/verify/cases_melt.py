@@ -15,21 +15,25 @@ import math
 from string import Template
 
 import analytic
+import decks
 import meltrun
 from study import Case, Method
 
 RHO, K, CP, L, TM = 917.0, 2.2, 2100.0, 334e3, 273.15
+BALLS = decks.lattice(0.03, 5)  # 125 fixed copies, 30 mm apart
+BODIES = "\n".join(decks.particle("s", p, fixed=True) for p in BALLS)
+DOMAIN = decks.domain(BALLS, 0.02)
 
 BALL = Template("""\
 # One fixed ice sphere melting (scripts/verify, cases_melt.py)
-simulation_domain low (-0.1,-0.1,-0.1) high (0.1,0.1,0.1)
+$domain
 materials {ice}
 material_properties ice density 917 youngsModulus 1e-3 poissonsRatio 0.3 coefficientRestitution 0.5 &
     coefficientFriction 0.5 thermalConductivity 2.2 thermalCapacity 2100 latentHeat 334000 Tmelt 273.15
 enable_heat_transfer initial_particle_temperature 273.15 $model
 enable_particle_melting minimum_radius 1e-5
 particle_template id s material ice radius $R
-create_particle template s position (0,0,0) fixed yes
+$bodies
 $heat
 simulation_timestep $dt
 write_to_terminal_timestep 1e9
@@ -72,14 +76,14 @@ def make_shell_flux(binary):
 
     def measure(n, dt, folder, setting, hres):
         run_text = f"simulate time {tm / 2!r}\nwrite_restart a.h5\nsimulate time {0.4 * tm!r}\nwrite_restart b.h5\n"
-        text = BALL.substitute(model=f"internal_temperature_model shell number_of_shells {n}", R=R0, heat=heat,
-                               dt=repr(dt), run=run_text)
+        text = BALL.substitute(domain=DOMAIN, bodies=BODIES, model=f"internal_temperature_model shell number_of_shells {n}",
+                               R=R0, heat=heat, dt=repr(dt), run=run_text)
         run = meltrun.run_deck(binary, text, folder)
         out = dict(setting=setting, dt=dt, shells=n, h=hres, **run.costs())
         for key, name in (("err_half", "a.h5"), ("err_0.9", "b.h5")):
             c = run.checkpoint(name)
             want = analytic.melting_radius(R0, q, RHO, L, c["step"] * dt)
-            out[key] = abs(c["radius"][0] / want - 1)
+            out[key] = max(abs(c["radius"] / want - 1))
         out["error"] = max(out["err_half"], out["err_0.9"])
         out["energy_error"] = max(abs(r["id_heat.energy_error"]) for r in run.rows)
         return out
@@ -88,8 +92,8 @@ def make_shell_flux(binary):
         name="shell_melting_flux",
         title="Shell-model melting under constant surface flux: shells and time step",
         about=(f"Ice sphere (R0 = 10 mm) at Tmelt, q = h (Tf - Tmelt) = {q:g} W/m^2: linear radius law "
-               f"dr/dt = -q/(rho L), melted after t_m = {tm:.2f} s. Error: the larger relative radius error "
-               "at t_m/2 (r = R0/2) and at 0.9 t_m (r = R0/10)."),
+               f"dr/dt = -q/(rho L), melted after t_m = {tm:.2f} s. {len(BALLS)} identical spheres per run. "
+               "Error: the larger relative radius error at t_m/2 (r = R0/2) and at 0.9 t_m (r = R0/10), worst sphere."),
         methods=[
             Method("N shells (dt = 0.1 s)", "shells", [5, 10, 20, 40], [5, 20],
                    lambda n, f: measure(n, 0.1, f, f"N = {n}, dt = 0.1 s", 1.0 / n),
@@ -106,12 +110,12 @@ def make_uniform_source(binary):
     m0 = RHO * 4.0 / 3.0 * math.pi * R0 ** 3
 
     def point(dt, folder):
-        text = BALL.substitute(model="", R=R0, heat=f"set particle_property heat_source {Q!r}", dt=repr(dt),
-                               run=f"simulate time {T!r}\nwrite_restart final.h5\n")
+        text = BALL.substitute(domain=DOMAIN, bodies=BODIES, model="", R=R0, heat=f"set particle_property heat_source {Q!r}",
+                               dt=repr(dt), run=f"simulate time {T!r}\nwrite_restart final.h5\n")
         run = meltrun.run_deck(binary, text, folder)
         c = run.checkpoint("final.h5")
         want = m0 - Q * c["step"] * dt / L
-        return dict(setting=f"dt = {dt:g} s", dt=dt, h=dt, error=abs(c["mass"][0] - want) / m0,
+        return dict(setting=f"dt = {dt:g} s", dt=dt, h=dt, error=max(abs(c["mass"] - want)) / m0,
                     **run.costs(),
                     energy_error=abs(run.rows[-1]["id_heat.energy_error"]))
 
@@ -119,7 +123,8 @@ def make_uniform_source(binary):
         name="uniform_melting_source",
         title="Uniform-model melting with a heat source (exact) against the time step",
         about=("Ice sphere (R = 5 mm, m0 = 0.48 g) at Tmelt with a 50 W source: m(t) = m0 - Q t / L exactly; "
-               "error |m(2 s) - m0 + Q t / L| / m0 from the checkpoint. Round-off at every dt."),
+               f"error |m(2 s) - m0 + Q t / L| / m0 from the checkpoint, worst of {len(BALLS)} spheres. "
+               "Round-off at every dt."),
         methods=[Method("uniform model", "dt", [0.1, 0.01, 1e-3, 1e-4], [0.1, 1e-3], point,
                         max_error=1e-12, error_why="the update is exact; only round-off remains")])
 

@@ -33,6 +33,8 @@ def order_text(case_method, pts):
     p = observed_order(pts)
     if p is None:
         return "order n/a"
+    if case_method.order is None and case_method.max_error is not None and case_method.max_error <= 1e-9:
+        return f"exact up to round-off (worst {max(q['error'] for q in pts):.1e})"
     if case_method.order is None:
         return f"slope {p:.2f} in {case_method.param} (no order expected)"
     return f"order {p:.2f} in {'1/N' if case_method.param == 'shells' else case_method.param}"
@@ -63,6 +65,33 @@ def cheapest(points, level):
     return min(ok, key=lambda p: p["wall_s"]) if ok else None
 
 
+def overall(points, level):
+    c = cheapest(points, level)
+    return ("none in this ladder" if c is None else
+            f"{c['method']}, {c['setting']} (error {c['error']:.2e}, {c['wall_s']:.2g} s)")
+
+
+def summary(results):
+    """REPORT.md's overview table: one row per case (results: list of (case, points))."""
+    lines = ["| case | cheapest run reaching 1 % | cheapest run reaching 0.1 % |", "|---|---|---|"]
+    for case, points in results:
+        if case.one_quantity:
+            lines.append(f"| [{case.name}](#{anchor(case.title)}) | {overall(points, 1e-2)} | {overall(points, 1e-3)} |")
+        else:
+            for m in case.methods:
+                pts = [p for p in points if p["method"] == m.label]
+                if pts:
+                    lines.append(f"| [{case.name}](#{anchor(case.title)}): {m.label} | {overall(pts, 1e-2)} | "
+                                 f"{overall(pts, 1e-3)} |")
+    return "\n".join(lines) + "\n"
+
+
+def anchor(title):
+    """GitHub's heading anchor."""
+    keep = "".join(ch for ch in title.lower() if ch.isalnum() or ch in " -_")
+    return keep.replace(" ", "-")
+
+
 def section(case, points, broken):
     lines = [f"## {case.title}", "", case.about, "", f"![{case.name}]({case.name}.png)", "",
              f"Data: [{case.name}.csv]({case.name}.csv).", "",
@@ -81,16 +110,15 @@ def section(case, points, broken):
 
         def cell(level):
             c = cheapest(pts, level)
-            return "not reached" if c is None else f"{c['setting']} ({c['error']:.2e}, {c['wall_s']:.3f} s, {c['steps']} steps)"
+            return "not reached" if c is None else f"{c['setting']} ({c['error']:.2e}, {c['wall_s']:.2g} s, {c['steps']} steps)"
 
         lines.append(f"| {m.label} | {shown} | {expected} | {cell(1e-2)} | {cell(1e-3)} |")
     lines.append("")
-    allpts = [p for p in points]
-    for level, name in ((1e-2, "1 %"), (1e-3, "0.1 %")):
-        c = cheapest(allpts, level)
-        lines.append(f"- Cheapest run reaching {name}: " +
-                     ("none in this ladder." if c is None else
-                      f"{c['method']}, {c['setting']} (error {c['error']:.2e}, {c['wall_s']:.3f} s)."))
+    if case.one_quantity:
+        for level, name in ((1e-2, "1 %"), (1e-3, "0.1 %")):
+            lines.append(f"- Cheapest run reaching {name}: {overall(points, level)}.")
+    else:
+        lines.append("- The methods measure different quantities: the cheapest settings are per row above.")
     if broken:
         lines += ["", "**Expectations not met:**", ""] + [f"- {b}" for b in broken]
     lines.append("")

@@ -68,8 +68,10 @@ def header(args, binary, started, loads, elapsed, total, failed):
         "ranked is the time spent stepping (summary.json's `runs[].wall_s`, summed over the `simulate` "
         "commands): the cost that a finer resolution buys. Each CSV also has `total_wall_s` (summary.json's "
         "`wall_s`, with set-up and checkpoint output, typically 10-50 ms here), `process_s` (with MPI "
-        "start-up) and `steps`. Many of these single-particle runs step in milliseconds, where timer "
-        "noise under load is of the same size; `steps` is the noise-free measure of work.", "",
+        "start-up) and `steps`. Single-sphere and single-pair cases run as 125 to 1000 identical, "
+        "far-apart copies so that stepping takes long enough to time; even so the coarsest rungs step "
+        "in about a millisecond, where timer noise under load is as large, and `steps` is the "
+        "noise-free measure of work.", "",
         f"Machine: `nproc` = {nproc}; load average (1, 5, 15 min) {loads[0]} at the start and {loads[1]} at "
         "the end. `lscpu | head`:", "", "```", lscpu, "```", "",
         "Each case below states its reference answer and error measure. *Observed order* is the "
@@ -109,7 +111,7 @@ def main():
 
     work = args.keep_runs or tempfile.mkdtemp(prefix="meltdem-verify-")
     started, load0 = time.time(), machine()[2]
-    failed, sections, total, checks, run_failures = [], [], 0, 0, []
+    failed, sections, total, checks, run_failures, results = [], [], 0, 0, [], []
     try:
         for case in cases:
             print(f"{case.name}: {case.title}", flush=True)
@@ -129,6 +131,7 @@ def main():
             report.write_csv(os.path.join(out, case.name + ".csv"), points)
             report.plot(os.path.join(out, case.name + ".png"), case, points)
             sections.append(report.section(case, points, broken))
+            results.append((case, points))
     finally:
         if not args.keep_runs:
             shutil.rmtree(work, ignore_errors=True)
@@ -137,6 +140,7 @@ def main():
         f.write(header(args, binary, started, (load0, machine()[2]), elapsed, total, failed))
         if failed:
             f.write("\n**Expectations not met:**\n\n" + "".join(f"- {b}\n" for b in failed) + "\n")
+        f.write("\n" + report.summary(results) + "\n")
         f.write("\n".join(sections))
     print(f"study: {total} runs in {elapsed:.0f} s on {platform.node()}; wrote {out}/REPORT.md")
     print(f"study: {checks - (len(failed) - len(run_failures))} checks passed, {len(failed)} failed")

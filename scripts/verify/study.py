@@ -32,6 +32,7 @@ class Case:
     title: str
     about: str                      # markdown: setup, reference answer, error measure
     methods: List[Method] = field(default_factory=list)
+    one_quantity: bool = True       # all methods measure the same answer (so one cheapest run)
 
 
 def observed_order(points):
@@ -59,7 +60,7 @@ def run_case(case, quick, out, log=print):
             p["method"] = m.label
             p["param"] = m.param
             points.append(p)
-            log(f"  {case.name} | {m.label} | {p['setting']}: error {p['error']:.3e}, wall {p['wall_s']:.3f} s")
+            log(f"  {case.name} | {m.label} | {p['setting']}: error {p['error']:.3e}, wall {p['wall_s']:.2g} s, {p['steps']} steps")
     return points
 
 
