@@ -67,7 +67,7 @@ def make_two_spheres(binary):
     C = RHO * 4.0 / 3.0 * math.pi * R ** 3 * CP
     tau = C / (2 * H)
 
-    # PER^3 pairs (ids 2k+1 hot on the left, 2k+2), 30 mm apart; one hot region per column.
+    # per^3 pairs (ids 2k+1 hot on the left, 2k+2), 30 mm apart; one hot region per column.
     spacing, per = 0.03, 10
     centres = decks.lattice(spacing, per)
     lines = []
