@@ -68,6 +68,9 @@ simulate time 0.04
 """)
 
 
+ENERGY = ("energy_error", 1e-10, "the melting issue's energy tolerance")
+
+
 def make_shell_flux(binary):
     R0, h, dT = 0.010, 1000.0, 10.0
     q = h * dT
@@ -98,10 +101,11 @@ def make_shell_flux(binary):
             Method("N shells (dt = 0.1 s)", "shells", [5, 10, 20, 40], [5, 20],
                    lambda n, f: measure(n, 0.1, f, f"N = {n}, dt = 0.1 s", 1.0 / n),
                    order=(-0.05, 0.05),
-                   order_why="the core stays at Tmelt, so the shell count cannot change the answer"),
+                   order_why="the core stays at Tmelt, so the shell count cannot change the answer", also=[ENERGY]),
             Method("dt (N = 20)", "dt", [1.0, 0.3, 0.1, 0.03, 0.01, 0.003], [1.0, 0.3, 0.1],
                    lambda dt, f: measure(20, dt, f, f"N = 20, dt = {dt:g} s", dt),
-                   order=(0.9, 1.1), order_why="the mass update is forward Euler with the start-of-step area"),
+                   order=(0.9, 1.1), order_why="the mass update is forward Euler with the start-of-step area",
+                   also=[ENERGY]),
         ])
 
 
@@ -126,7 +130,12 @@ def make_uniform_source(binary):
                f"error |m(2 s) - m0 + Q t / L| / m0 from the checkpoint, worst of {len(BALLS)} spheres. "
                "Round-off at every dt."),
         methods=[Method("uniform model", "dt", [0.1, 0.01, 1e-3, 1e-4], [0.1, 1e-3], point,
-                        max_error=1e-12, error_why="the update is exact; only round-off remains")])
+                        max_error=1e-12, error_why="the update is exact; only round-off remains", also=[ENERGY])])
+
+
+# Mass: the melting issue closes mass to 1e-12 on one particle; over 16,000 steps of a
+# 150-bead bed the round-off reaches ~7e-13, so 1e-11 (still round-off, far from any leak).
+MASS = ("mass_error", 1e-11, "mass books close to round-off")
 
 
 def make_bed_energy(binary):
@@ -151,7 +160,7 @@ def make_bed_energy(binary):
                "0.04 s); mass_error alongside."),
         methods=[
             Method("uniform model", "dt", full, quick, lambda dt, f: point("", dt, f),
-                   max_error=1e-10, error_why="the melting issue's energy tolerance"),
+                   max_error=1e-10, error_why="the melting issue's energy tolerance", also=[MASS]),
             Method("shell model, 5 shells implicit", "dt", full, quick, lambda dt, f: point(shell, dt, f),
-                   max_error=1e-10, error_why="the melting issue's energy tolerance"),
+                   max_error=1e-10, error_why="the melting issue's energy tolerance", also=[MASS]),
         ])

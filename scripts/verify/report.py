@@ -103,10 +103,17 @@ def section(case, points, broken):
             continue
         p = observed_order(pts)
         shown = "n/a" if p is None else f"{p:.2f}"
+        if m.order is None and m.max_error is not None and m.max_error <= 1e-9:
+            shown = f"none (round-off; slope {shown})"
         if m.order is not None:
             expected = f"[{m.order[0]}, {m.order[1]}]: {m.order_why}"
         else:
             expected = f"every error < {m.max_error:g}: {m.error_why}" if m.max_error else "-"
+        if m.finest_error is not None:
+            expected += f"; finest error < {m.finest_error:g}: {m.error_why}"
+        for key, bound, why in m.also:
+            worst = max(abs(q[key]) for q in pts)
+            expected += f"; every {key} < {bound:g} ({why}; worst {worst:.1e})"
 
         def cell(level):
             c = cheapest(pts, level)

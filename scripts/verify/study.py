@@ -24,6 +24,7 @@ class Method:
     max_error: Optional[float] = None             # every rung below this
     finest_error: Optional[float] = None          # the finest rung below this
     error_why: str = ""
+    also: list = field(default_factory=list)      # [(column, bound, why)]: every rung's column below bound
 
 
 @dataclass
@@ -65,7 +66,7 @@ def run_case(case, quick, out, log=print):
 
 
 def count_checks(case):
-    return sum((m.order is not None) + (m.max_error is not None) + (m.finest_error is not None)
+    return sum((m.order is not None) + (m.max_error is not None) + (m.finest_error is not None) + len(m.also)
                for m in case.methods)
 
 
@@ -87,6 +88,11 @@ def judge(case, points):
             if not worst["error"] < m.max_error:
                 broken.append(f"{case.name} / {m.label}: error {worst['error']:.3e} at {worst['setting']}, "
                               f"expected below {m.max_error:g} ({m.error_why})")
+        for key, bound, why in m.also:
+            worst = max(pts, key=lambda q: abs(q[key]))
+            if not abs(worst[key]) < bound:
+                broken.append(f"{case.name} / {m.label}: {key} {worst[key]:.3e} at {worst['setting']}, "
+                              f"expected below {bound:g} ({why})")
         if m.finest_error is not None:
             finest = min(pts, key=lambda q: q["h"])
             if not finest["error"] < m.finest_error:
