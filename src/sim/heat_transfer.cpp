@@ -102,6 +102,12 @@ void HeatTransfer::enableMelting(const cmd::EnableParticleMelting& cfg, const st
   }
 }
 
+double HeatTransfer::deletionRadius() const {
+  if (!melt_) return 0;
+  if (melt_->minimumRadius) return *melt_->minimumRadius;
+  return std::cbrt(3.0 * melt_->minimumVolume.value_or(0.0) / (4.0 * M_PI));
+}
+
 bool HeatTransfer::belowMinimum(double r) const {
   if (melt_->minimumRadius) return r < *melt_->minimumRadius;
   return 4.0 / 3.0 * M_PI * r * r * r < melt_->minimumVolume.value_or(0.0);

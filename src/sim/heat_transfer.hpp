@@ -60,6 +60,10 @@ class HeatTransfer {
   void enableMelting(const cmd::EnableParticleMelting& cfg, const std::vector<cmd::MaterialProperties>& materials,
                      ParticleStore& store);
   bool melting() const { return melt_.has_value(); }
+  // The radius below which a melting particle is deleted (minimum_radius, or the radius of
+  // minimum_volume); 0 without melting. Remnants pass through every radius down to it.
+  double deletionRadius() const;
+  const SourceLoc& meltingLoc() const { return melt_->loc; }
   // Particles that fell below minimum_volume / minimum_radius this step (owned indices);
   // the caller removes them, after bookRemoval-free accounting done here.
   const std::vector<int>& doomed() const { return doomed_; }

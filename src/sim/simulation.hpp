@@ -100,6 +100,7 @@ class Simulation {
   // Step loop (simulation_run.cpp).
   void prepareRun(const SourceLoc& loc);
   void checkTimestep(const SourceLoc& loc);
+  void checkMeltingRemnants(double tRayInserted);
   void validateStatusColumns();
   // scheduled: triggered by the skin (wraps periodic coordinates, restarts the displacement
   // clock). Otherwise a silent rebuild that leaves every particle's bits and the rebuild

@@ -2,6 +2,7 @@
 // failure), messages that name deck:line:col, and the files a run leaves in --out.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -139,4 +140,41 @@ TEST(Cli, RuntimeFailureExitsTwoAndNamesTheParticles) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("overlap"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("particle 1"), std::string::npos) << r.output;
+}
+
+TEST(Cli, MeltingRemnantsBelowTheRayleighLimitAreWarnedWithTheRadiusThatFixesIt) {
+  // Ice (E = 5 MPa, nu = 0.3, rho = 917), dt = 1e-5 s. The Rayleigh time
+  // t_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766) is proportional to r, so the radius at
+  // which dt is rayleigh_fraction (0.2) of t_R is r = 0.2^-1 dt (0.1631 nu + 0.8766) /
+  // (pi sqrt(rho / G)) = 0.6755 mm, computed here by hand from the formula.
+  const double G = 5e6 / (2 * 1.3), rOk = 1e-5 * (0.1631 * 0.3 + 0.8766) / (0.2 * M_PI * std::sqrt(917 / G));
+  ASSERT_NEAR(rOk, 6.755e-4, 1e-6);
+  const fs::path d = tempDir("remnant");
+  const std::string deck =
+      "simulation_domain low (-0.01,-0.01,-0.01) high (0.01,0.01,0.01)\n"
+      "boundary_conditions x fixed y fixed z fixed\n"
+      "materials {ice}\n"
+      "material_properties ice density 917 youngsModulus 5e6 poissonsRatio 0.3 coefficientRestitution 0.3 &\n"
+      "    coefficientFriction 0.5 thermalConductivity 2.2 thermalCapacity 2100 latentHeat 334000 Tmelt 273.15\n"
+      "enable_heat_transfer initial_particle_temperature 263 id heat\n"
+      "enable_particle_melting MINIMUM\n"
+      "particle_template id ball material ice radius 0.002\n"
+      "create_particle template ball position (0,0,0)\n"
+      "simulation_timestep 1e-5\n"
+      "simulate time 1e-4\n";
+  auto withMinimum = [&](const std::string& m) {
+    std::string t = deck;
+    t.replace(t.find("MINIMUM"), 7, m);
+    return t;
+  };
+  write(d / "small.in", withMinimum("minimum_volume 1e-11"));  // r = 0.134 mm
+  const Result r = run("run " + (d / "small.in").string() + " --out " + (d / "o1").string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("small.in:7:1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("deletion radius"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("raise minimum_radius to 0.000675"), std::string::npos) << r.output;
+  write(d / "large.in", withMinimum("minimum_radius 0.0007"));
+  const Result ok = run("run " + (d / "large.in").string() + " --out " + (d / "o2").string());
+  EXPECT_EQ(ok.code, 0) << ok.output;
+  EXPECT_EQ(ok.output.find("deletion radius"), std::string::npos) << ok.output;
 }
