@@ -461,7 +461,8 @@ void Simulation::runSteps(std::int64_t nSteps) {
       std::ostringstream s;
       s << "overlap of " << fmt(100 * st.maxOverlapRatio, 4) << " % of the radius between particle " << st.maxOverlapIdA << " and "
         << (st.maxOverlapIdB < 0 ? "wall " + std::to_string(-1 - st.maxOverlapIdB) : "particle " + std::to_string(st.maxOverlapIdB))
-        << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities";
+        << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities"
+        << (heat_ && heat_->melting() ? " (a melting remnant: raise minimum_radius)" : "");
       failEverywhere(true, s.str());
     }
     if (heat_ && heat_->melting()) removeMelted();
