@@ -69,3 +69,20 @@ class SphereSeries:
 def melting_radius(r0, q, rho, latent, t):
     """Linear radius law of a sphere at Tmelt under a constant surface flux q: dr/dt = -q/(rho L)."""
     return r0 - q * t / (rho * latent)
+
+
+def self_check():
+    """The closed forms above against REFERENCE.md's printed numbers (broken ones as sentences):
+    Hertz's rounded constant 2.868 and the series table (Bi = 1, Fo = 0.2: centre .7723,
+    surface .4959, mean .6018; Bi = 10, Fo = 0.1: .7958, .0975, .3460), to their last digit."""
+    broken = []
+    const = hertz_contact_time(1.0, 1.0, 1.0, 1.0)  # = constant * (m*^2 / (R* E*^2 v))^(1/5) at 1
+    if abs(const - 2.868) > 5e-4:
+        broken.append(f"Hertz contact-time constant {const:.5f}, REFERENCE.md prints 2.868")
+    for bi, fo, want in ((1.0, 0.2, (0.7723, 0.4959, 0.6018)), (10.0, 0.1, (0.7958, 0.0975, 0.3460))):
+        s = SphereSeries(bi)
+        got = (s.theta(0.0, fo), s.theta(1.0, fo), s.mean(fo))
+        for name, g, w in zip(("centre", "surface", "mean"), got, want):
+            if abs(g - w) > 0.6e-4:
+                broken.append(f"series Bi = {bi:g}, Fo = {fo:g}: {name} {g:.5f}, REFERENCE.md prints {w}")
+    return broken

@@ -79,14 +79,31 @@ def impact(e, dt, folder, binary, wall=False):
 
 def make(binary):
     tc, tcw = theory(False), theory(True)
+    m = RHO * 4.0 / 3.0 * math.pi * R ** 3
+    overlap_ratio = analytic.hertz_overlap_max(m / 2, R / 2, E / (2 * (1 - NU * NU)), V) / R
+    done = {}
+
+    def cached(e, dt, folder, wall=False):
+        """One run per (e, dt, wall): the overlap line reads the contact-time runs' summary.json."""
+        key = (e, dt, wall)
+        if key not in done:
+            done[key] = impact(e, dt, folder, binary, wall)
+        return done[key]
 
     def contact_time(n, folder, wall=False):
         ref = tcw if wall else tc
         dt = ref / n
-        run, got, _ = impact(1.0, dt, folder, binary, wall)
+        run, got, _ = cached(1.0, dt, folder, wall)
         worst = max(got, key=lambda g: abs(g / ref - 1))
         return {"setting": f"dt = t_c/{n} = {dt:.3g} s", "dt": dt, "h": dt, "error": abs(worst / ref - 1),
                 "value": worst, "reference": ref, "copies": len(got), **run.costs()}
+
+    def overlap(n, folder):
+        dt = tc / n
+        run, _, _ = cached(1.0, dt, folder)
+        got = float(run.summary["max_overlap_ratio"])
+        return {"setting": f"dt = t_c/{n} = {dt:.3g} s", "dt": dt, "h": dt, "error": abs(got / overlap_ratio - 1),
+                "value": got, "reference": overlap_ratio, "copies": len(PAIRS), **run.costs()}
 
     def restitution(n, folder):
         dt = tc / n
@@ -100,12 +117,13 @@ def make(binary):
     return Case(
         name="hertz_impact",
         one_quantity=False,
-        title="Hertz impact: contact time and restitution against the time step",
+        title="Hertz impact: contact time, overlap and restitution against the time step",
         about=(f"Two steel spheres (R = 5 mm, E = 200 GPa, nu = 0.3) meet head-on at 1 m/s "
                f"({len(PAIRS)} pairs per run, far apart; {len(ONWALL)} spheres on the wall; the worst copy counts). "
                "Contact time at e = 1 against Hertz's exact t_c = 2 (delta_max / v) (2/5) B(2/5, 1/2) "
                f"= {tc * 1e6:.4f} us ({tcw * 1e6:.4f} us on a wall of the same steel); restitution at e = 0.9 "
-               "against the input. "
+               "against the input; maximum overlap at e = 1 (summary.json's max_overlap_ratio, the worst "
+               f"over the run and the copies) against delta_max / R = {overlap_ratio:.5g}. "
                "The contact's end is read from the final checkpoint (free flight after separation), "
                "so no per-step logging inflates the wall time."),
         methods=[
@@ -115,6 +133,11 @@ def make(binary):
             Method("contact time, sphere on a wall, e = 1", "dt", full, [],
                    lambda n, f: contact_time(n, f, wall=True),
                    order=(1.7, 2.3), order_why="velocity Verlet is second order in dt",
+                   finest_error=1e-3, error_why="the finest rung resolves t_c with >= 128 steps"),
+            Method("maximum overlap, e = 1 (same runs as the contact time)", "dt", full, quick, overlap,
+                   order=(1.5, 3.0),
+                   order_why="second order, but the peak is sampled at steps: its O(dt^2) coefficient "
+                             "depends on where the steps fall, so the fitted slope scatters",
                    finest_error=1e-3, error_why="the finest rung resolves t_c with >= 128 steps"),
             Method("restitution, e = 0.9 (velocity Verlet)", "dt", full, quick, restitution,
                    max_error=1e-3,

@@ -96,7 +96,10 @@ def make_shell_flux(binary):
         title="Shell-model melting under constant surface flux: shells and time step",
         about=(f"Ice sphere (R0 = 10 mm) at Tmelt, q = h (Tf - Tmelt) = {q:g} W/m^2: linear radius law "
                f"dr/dt = -q/(rho L), melted after t_m = {tm:.2f} s. {len(BALLS)} identical spheres per run. "
-               "Error: the larger relative radius error at t_m/2 (r = R0/2) and at 0.9 t_m (r = R0/10), worst sphere."),
+               "Error: the larger relative radius error at t_m/2 (r = R0/2) and at 0.9 t_m (r = R0/10), worst sphere. "
+               "The spheres start at Tmelt, so their cores never leave it and no heat conducts inward: the "
+               "shell count cannot change the answer (the study checks that the error is the same for every N), "
+               "and what remains is the time error of the mass update."),
         methods=[
             Method("N shells (dt = 0.1 s)", "shells", [5, 10, 20, 40], [5, 20],
                    lambda n, f: measure(n, 0.1, f, f"N = {n}, dt = 0.1 s", 1.0 / n),

@@ -23,6 +23,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 
+import analytic  # noqa: E402
 import cases_contact  # noqa: E402
 import cases_heat  # noqa: E402
 import cases_melt  # noqa: E402
@@ -109,12 +110,17 @@ def main():
             sys.exit(f"run.py: unknown case(s) {', '.join(sorted(unknown))}; known: {', '.join(c.name for c in cases)}")
         cases = [c for c in cases if c.name in want]
 
+    # The reference answers themselves first: a wrong closed form would pass wrong runs.
+    reference_broken = analytic.self_check()
+    for b in reference_broken:
+        print(f"NOT MET (reference): {b}", flush=True)
     work = args.keep_runs or tempfile.mkdtemp(prefix="meltdem-verify-")
     started, load0 = time.time(), machine()[2]
-    failed, sections, total, checks, run_failures, results = [], [], 0, 0, [], []
+    failed, sections, total, checks, run_failures, results = list(reference_broken), [], 0, 1, [], []
     try:
         for case in cases:
             print(f"{case.name}: {case.title}", flush=True)
+            case_start = time.time()
             try:
                 points = study.run_case(case, args.quick, work)
             except (meltrun.RunFailed, RuntimeError, OSError, KeyError, ValueError) as e:
@@ -123,6 +129,7 @@ def main():
                 print(f"  FAILED: {e}", flush=True)
                 continue
             total += len(points)
+            print(f"  {case.name}: {len(points)} runs in {time.time() - case_start:.1f} s", flush=True)
             broken = study.judge(case, points)
             checks += study.count_checks(case)
             failed += broken
@@ -143,7 +150,7 @@ def main():
         f.write("\n" + report.summary(results) + "\n")
         f.write("\n".join(sections))
     print(f"study: {total} runs in {elapsed:.0f} s on {platform.node()}; wrote {out}/REPORT.md")
-    print(f"study: {checks - (len(failed) - len(run_failures))} checks passed, {len(failed)} failed")
+    print(f"study: {max(0, checks - (len(failed) - len(run_failures)))} checks passed, {len(failed)} failed")
     return 1 if failed else 0
 
 
