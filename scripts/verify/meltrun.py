@@ -1,7 +1,7 @@
 """Runs one deck through the real meltdem binary and reads back what the run wrote.
 
 Contract: run_deck(binary, text, folder) writes folder/deck.in, runs
-`meltdem run deck.in --out folder --quiet` (serial, no mpirun), and returns a Run with the
+`meltdem run deck.in --out folder` (serial, no mpirun), and returns a Run with the
 parsed summary.json, every thermo*.csv row (as float dicts) and three wall times: wall_s,
 the time spent stepping (summary.json's runs[].wall_s summed over the simulate commands: the
 cost that the resolution buys), total_s (summary.json's wall_s: with set-up and output) and
@@ -12,6 +12,7 @@ import csv
 import glob
 import json
 import os
+import re
 import subprocess
 import time
 
@@ -23,9 +24,27 @@ class RunFailed(RuntimeError):
     pass
 
 
+# What the binary prints at start about its time step (kept blank when the wording changes).
+LIMITS = {
+    "dt_over_rayleigh": re.compile(r"= ([0-9.eE+-]+) x Rayleigh time"),
+    "dt_over_hertz": re.compile(r"([0-9.eE+-]+) x Hertz contact time"),
+    "dt_over_thermal": re.compile(r"thermal time-step limit .* the time step is ([0-9.eE+-]+) of it"),
+}
+
+
+def time_step_fractions(stdout):
+    out = {}
+    for key, rx in LIMITS.items():
+        m = rx.search(stdout)
+        if m:
+            out[key] = float(m.group(1))
+    return out
+
+
 class Run:
-    def __init__(self, folder, summary, rows, process_s):
+    def __init__(self, folder, summary, rows, process_s, stdout=""):
         self.folder = folder
+        self.stdout = stdout
         self.summary = summary
         self.rows = rows
         self.wall_s = sum(float(r["wall_s"]) for r in summary["runs"])
@@ -33,9 +52,10 @@ class Run:
         self.process_s = process_s
 
     def costs(self):
-        """The cost columns every study point carries."""
+        """The cost columns every study point carries, with the time step as a fraction of the
+        limits that the binary printed at start."""
         return {"wall_s": self.wall_s, "total_wall_s": self.total_s, "process_s": self.process_s,
-                "steps": int(self.summary["step"])}
+                "steps": int(self.summary["step"]), **time_step_fractions(self.stdout)}
 
     def column(self, name):
         return np.array([r[name] for r in self.rows if name in r])
@@ -64,14 +84,15 @@ def run_deck(binary, text, folder, timeout=900):
     with open(deck, "w") as f:
         f.write(text)
     start = time.perf_counter()
-    p = subprocess.run([binary, "run", deck, "--out", folder, "--quiet"], capture_output=True,
-                       text=True, timeout=timeout)
+    # Not --quiet: the start-up lines carry the time step's fractions of its limits (the log
+    # rows printed besides are as sparse as each deck's write_to_terminal_timestep).
+    p = subprocess.run([binary, "run", deck, "--out", folder], capture_output=True, text=True, timeout=timeout)
     process_s = time.perf_counter() - start
     if p.returncode != 0:
         raise RunFailed(f"{deck}: meltdem exited {p.returncode}\n{p.stdout[-2000:]}{p.stderr[-2000:]}")
     with open(os.path.join(folder, "summary.json")) as f:
         summary = json.load(f)
-    return Run(folder, summary, read_thermo(folder), process_s)
+    return Run(folder, summary, read_thermo(folder), process_s, p.stdout)
 
 
 def read_checkpoint(path):

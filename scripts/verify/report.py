@@ -117,7 +117,12 @@ def section(case, points, broken):
 
         def cell(level):
             c = cheapest(pts, level)
-            return "not reached" if c is None else f"{c['setting']} ({c['error']:.2e}, {c['wall_s']:.2g} s, {c['steps']} steps)"
+            if c is None:
+                return "not reached"
+            fr = [f"dt = {c[k]:g} x {name}" for k, name in (("dt_over_rayleigh", "Rayleigh time"),
+                                                          ("dt_over_thermal", "thermal limit")) if k in c]
+            parts = [f"{c['error']:.2e}", f"{c['wall_s']:.2g} s", f"{c['steps']} steps"] + fr
+            return f"{c['setting']} ({', '.join(parts)})"
 
         lines.append(f"| {m.label} | {shown} | {expected} | {cell(1e-2)} | {cell(1e-3)} |")
     lines.append("")
