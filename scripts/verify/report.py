@@ -61,8 +61,14 @@ def plot(path, case, points):
 
 
 def cheapest(points, level):
-    ok = [p for p in points if p["error"] <= level]
-    return min(ok, key=lambda p: p["wall_s"]) if ok else None
+    """Within a method, the first rung of its ladder (each ladder refines, so costs more, from
+    rung to rung) whose error is at or below level: noise-free. Across methods, the least
+    measured wall time of those."""
+    first = {}
+    for p in points:  # points are in ladder order
+        if p["error"] <= level and p["method"] not in first:
+            first[p["method"]] = p
+    return min(first.values(), key=lambda p: p["wall_s"]) if first else None
 
 
 def overall(points, level):

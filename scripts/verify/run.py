@@ -77,8 +77,11 @@ def header(args, binary, started, loads, elapsed, total, failed):
         "the end. `lscpu | head`:", "", "```", lscpu, "```", "",
         "Each case below states its reference answer and error measure. *Observed order* is the "
         "least-squares slope of log(error) against log(h) over the ladder, with h the time step or 1/N "
-        "for N shells; *expected* is what `run.py --quick` enforces (CI fails outside it). *Cheapest* is the "
-        "run of the ladder with the least wall time whose error is at or below the level.", "",
+        "for N shells; *expected* is what `run.py --quick` enforces (CI fails outside it). *Cheapest*: within a "
+        "method, the first rung of its ladder (ladders refine, so every rung costs more than the one "
+        "before) whose error is at or below the level; across methods, the one of those with the least "
+        "measured wall time (a comparison that timer noise can flip when two are within ~2x, or both "
+        "step in under ~10 ms).", "",
         f"Result: {'all expectations met' if not failed else str(len(failed)) + ' expectation(s) not met'}.", ""])
 
 
