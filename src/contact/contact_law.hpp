@@ -57,8 +57,10 @@ struct ContactResult {
 
 // The evaluator for one fixed combination of sub-models, inline so the neighbour loop can
 // be instantiated per combination with no per-pair branching (define in contact_law_impl.hpp).
+// Always inlined: a call would pass the geometry and the result through memory, which cost
+// as much as the law itself in the pair loop (callgrind, docs/performance.md).
 template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
-ContactResult evaluateT(const PairParams& p, const ContactGeom& g, Vec3& history, double dt);
+[[gnu::always_inline]] inline ContactResult evaluateT(const PairParams& p, const ContactGeom& g, Vec3& history, double dt);
 
 // Evaluate a contact with the chosen sub-models (runtime dispatch to evaluateT). `history` is the tangential spring
 // (displacement vector) of this pair, updated in place; dt is the time step.

@@ -67,7 +67,7 @@ decltype(auto) dispatchModel(const cmd::ContactModel& m, F&& f) {
 }
 
 template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
-ContactResult evaluateT(const PairParams& p, const ContactGeom& g, Vec3& history, double dt) {
+[[gnu::always_inline]] inline ContactResult evaluateT(const PairParams& p, const ContactGeom& g, Vec3& history, double dt) {
   const Vec3& n = g.n;
   const double d = g.overlap;
   const double m = g.meff;

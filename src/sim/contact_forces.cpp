@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace meltdem {
 
@@ -49,6 +50,12 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   pairHistory_.resize(np, Vec3::Zero());
   pairTouch_.resize(np, 0);
   pairOut_.resize(np);
+  // Raw pointers and local accumulators: the char stores to `touch` may alias anything, so
+  // members and vector internals would otherwise be reloaded after each of them.
+  const NeighborList::Pair* pr = pairs.data();
+  Vec3* hist = pairHistory_.data();
+  char* touch = pairTouch_.data();
+  PairResult* outs = pairOut_.data();
   const Vec3* x = store.x();
   const Vec3* sh = store.shift();
   const Vec3* v = store.v();
@@ -59,16 +66,22 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   const std::int64_t* fixed = store.fixedFlag();
   const std::int64_t* id = store.id();
   const int nOwned = store.nOwned();
+  double maxRatio = stats_.maxOverlapRatio, energy = 0;
+  std::int64_t maxA = stats_.maxOverlapIdA, maxB = stats_.maxOverlapIdB, contacts = 0;
   for (std::size_t p = 0; p < np; ++p) {
-    const int a = pairs[p].a, b = pairs[p].b;
+    const int a = pr[p].a, b = pr[p].b;
     const Vec3 d = (x[a] - x[b]) + (sh[a] - sh[b]);
     const double rsum = rad[a] + rad[b];
     const double r2 = d.squaredNorm();
-    PairResult& out = pairOut_[p];
+    PairResult& out = outs[p];
     if (r2 >= rsum * rsum) {
-      pairHistory_[p].setZero();
-      pairTouch_[p] = 0;
-      out = PairResult{};
+      // Apart: only what readers of an untouched pair look at (the summation skips it).
+      if (touch[p]) {
+        hist[p].setZero();
+        touch[p] = 0;
+      }
+      out.contactRadius = 0;
+      out.overlap = 0;
       continue;
     }
     const double dist = std::sqrt(r2);
@@ -86,35 +99,40 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     g.wa = w[a];
     g.wb = w[b];
     const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
-    const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, pairHistory_[p], dt);
-    pairTouch_[p] = 1;
+    const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, hist[p], dt);
+    touch[p] = 1;
     out.force = res.force;
     out.torqueA = res.torqueA;
     out.torqueB = res.torqueB;
     out.contactRadius = res.contactRadius;
     out.overlap = g.overlap;
     const double ratio = g.overlap / std::min(rad[a], rad[b]);
-    const bool ownedA = a < nOwned, ownedB = b < nOwned;
-    if (ratio > stats_.maxOverlapRatio) {
-      stats_.maxOverlapRatio = ratio;
-      stats_.maxOverlapIdA = id[a];
-      stats_.maxOverlapIdB = id[b];
+    const bool both = a < nOwned && b < nOwned;
+    if (ratio > maxRatio) {
+      maxRatio = ratio;
+      maxA = id[a];
+      maxB = id[b];
     }
     // A pair with a ghost is computed on two ranks: each books half of it.
-    const double share = (ownedA && ownedB) ? 1.0 : 0.5;
-    stats_.elasticEnergy += share * res.elasticEnergy;
-    if (ownedA && ownedB) stats_.contacts += 2;
-    else stats_.contacts += 1;
+    energy += (both ? 1.0 : 0.5) * res.elasticEnergy;
+    contacts += both ? 2 : 1;
   }
+  stats_.maxOverlapRatio = maxRatio;
+  stats_.maxOverlapIdA = maxA;
+  stats_.maxOverlapIdB = maxB;
+  stats_.elasticEnergy += energy;
+  stats_.contacts += contacts;
   // Sum per owned particle in slot order (partners by increasing global id).
   Vec3* f = store.force();
   Vec3* t = store.torque();
-  const auto& slots = list.slots();
+  const PairSlot* slots = list.slots().data();
   for (int i = 0; i < nOwned; ++i) {
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    for (int s = list.slotBegin(i); s < list.slotEnd(i); ++s) {
-      const PairSlot& sl = slots[static_cast<std::size_t>(s)];
-      const PairResult& r = pairOut_[static_cast<std::size_t>(sl.pair)];
+    const int end = list.slotEnd(i);
+    for (int s = list.slotBegin(i); s < end; ++s) {
+      const PairSlot& sl = slots[s];
+      if (!touch[sl.pair]) continue;
+      const PairResult& r = outs[sl.pair];
       if (sl.sign > 0) {
         fi += r.force;
         ti += r.torqueA;
@@ -132,9 +150,10 @@ template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
 void ContactForces::wallLoop(ParticleStore& store, double dt) {
   const int nOwned = store.nOwned();
   const std::size_t nw = walls_.size();
+  if (wallCandStart_.size() != nw + 1 || wallOverlap_.size() != static_cast<std::size_t>(nOwned) * nw)
+    pickWallCandidates(store, std::numeric_limits<double>::infinity());  // no load() yet: all
   wallHistory_.resize(static_cast<std::size_t>(nOwned) * nw, Vec3::Zero());
   wallTouch_.resize(static_cast<std::size_t>(nOwned) * nw, 0);
-  wallOverlap_.assign(static_cast<std::size_t>(nOwned) * nw, 0.0);
   const Vec3* x = store.x();
   const Vec3* v = store.v();
   const Vec3* w = store.omega();
@@ -145,10 +164,16 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
   const std::int64_t* id = store.id();
   Vec3* f = store.force();
   Vec3* t = store.torque();
-  for (int i = 0; i < nOwned; ++i) {
-    for (std::size_t k = 0; k < nw; ++k) {
+  // Wall by wall: each particle still adds its walls in deck order after its pairs.
+  for (std::size_t k = 0; k < nw; ++k) {
+    const PrimitiveWall& wall = walls_[k];
+    const contact::PairParams* pp = nullptr;
+    std::int64_t lastMat = -1;
+    Vec3 wallF = Vec3::Zero();
+    for (int c = wallCandStart_[k]; c < wallCandStart_[k + 1]; ++c) {
+      const int i = wallCand_[static_cast<std::size_t>(c)];
       const std::size_t h = static_cast<std::size_t>(i) * nw + k;
-      const WallContact wc = contactWith(walls_[k], x[i], rad[i]);
+      const WallContact wc = contactWith(wall, x[i], rad[i]);
       wallOverlap_[h] = wc.overlap;  // fixed particles still touch (and conduct)
       if (fixed[i]) continue;
       if (wc.overlap <= 0) {
@@ -165,12 +190,15 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
       g.armB = 0;
       g.va = v[i];
       g.wa = w[i];
-      const contact::PairParams& pp = mat_.wallPair(static_cast<int>(mat[i]), walls_[k].material);
-      const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, wallHistory_[h], dt);
+      if (mat[i] != lastMat) {
+        lastMat = mat[i];
+        pp = &mat_.wallPair(static_cast<int>(mat[i]), wall.material);
+      }
+      const contact::ContactResult res = contact::evaluateT<N, T, R>(*pp, g, wallHistory_[h], dt);
       wallTouch_[h] = 1;
       f[i] += res.force;
       t[i] += res.torqueA;
-      stats_.wallForce[k] += res.force;
+      wallF += res.force;
       const double ratio = wc.overlap / rad[i];
       if (ratio > stats_.maxOverlapRatio) {
         stats_.maxOverlapRatio = ratio;
@@ -179,6 +207,24 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
       }
       stats_.elasticEnergy += res.elasticEnergy;
     }
+    stats_.wallForce[k] += wallF;
+  }
+}
+
+void ContactForces::pickWallCandidates(const ParticleStore& store, double margin) {
+  // A particle farther than radius + margin from a wall cannot reach it before the next
+  // rebuild; its overlap stays at 0 (apart) for readers such as heat conduction.
+  const int nOwned = store.nOwned();
+  const std::size_t nw = walls_.size();
+  wallOverlap_.assign(static_cast<std::size_t>(nOwned) * nw, 0.0);
+  wallCandStart_.assign(nw + 1, 0);
+  wallCand_.clear();
+  const Vec3* x = store.x();
+  const double* rad = store.radius();
+  for (std::size_t k = 0; k < nw; ++k) {
+    for (int i = 0; i < nOwned; ++i)
+      if (contactWith(walls_[k], x[i], rad[i]).overlap > -margin) wallCand_.push_back(i);
+    wallCandStart_[k + 1] = static_cast<int>(wallCand_.size());
   }
 }
 
@@ -212,7 +258,7 @@ void ContactForces::save(const ParticleStore& store, const NeighborList& list,
 }
 
 void ContactForces::load(const ParticleStore& store, const NeighborList& list,
-                         const ContactHistoryStore& in) {
+                         const ContactHistoryStore& in, double skin) {
   const int nOwned = store.nOwned();
   const std::int64_t* id = store.id();
   const auto& pairs = list.pairs();
@@ -230,13 +276,17 @@ void ContactForces::load(const ParticleStore& store, const NeighborList& list,
   const std::size_t nw = walls_.size();
   wallHistory_.assign(static_cast<std::size_t>(nOwned) * nw, Vec3::Zero());
   wallTouch_.assign(static_cast<std::size_t>(nOwned) * nw, 0);
-  wallOverlap_.assign(static_cast<std::size_t>(nOwned) * nw, 0.0);
-  for (int i = 0; i < nOwned; ++i)
-    for (std::size_t k = 0; k < nw; ++k)
+  // A full skin of margin: after a rebuild outside the schedule (balance, melting) a particle
+  // may travel up to skin/2 beyond its position at the last scheduled one.
+  pickWallCandidates(store, skin);
+  for (std::size_t k = 0; k < nw; ++k)
+    for (int c = wallCandStart_[k]; c < wallCandStart_[k + 1]; ++c) {
+      const int i = wallCand_[static_cast<std::size_t>(c)];
       if (const Vec3* h = in.find(id[i], -1 - static_cast<std::int64_t>(k))) {
         wallHistory_[static_cast<std::size_t>(i) * nw + k] = *h;
         wallTouch_[static_cast<std::size_t>(i) * nw + k] = 1;
       }
+    }
 }
 
 }  // namespace meltdem

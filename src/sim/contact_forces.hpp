@@ -5,6 +5,9 @@
 // id, then walls in deck order). The loops are instantiated per combination of contact
 // sub-models, so the hot loop never branches on options. Live tangential histories sit in
 // the pair slots; save()/load() move them to and from the ContactHistoryStore at rebuilds.
+// Walls see only their candidates: the particles within radius + skin of the wall at the
+// last load() (a per-particle rule, so the same on every rank; between rebuilds no particle
+// moves farther than the skin).
 #include <vector>
 
 #include "neighbor/contact_history.hpp"
@@ -18,7 +21,7 @@ struct ContactStats {
   double maxOverlapRatio = 0;  // max overlap / radius of the smaller sphere
   std::int64_t maxOverlapIdA = -1, maxOverlapIdB = -1;  // -1 - wall index for walls
   double elasticEnergy = 0;    // springs of owned pairs (half each for cross-rank pairs)
-  std::int64_t contacts = 0;   // touching pairs seen from owned particles (pairs counted once)
+  std::int64_t contacts = 0;   // owned ends of touching pairs (a pair of two owned counts 2)
   std::vector<Vec3> wallForce; // per wall: total force the wall exerts on owned particles
 };
 
@@ -29,9 +32,10 @@ class ContactForces {
   const std::vector<PrimitiveWall>& walls() const { return walls_; }
   // Sets force and torque of every owned particle to the contact sum (overwrites).
   void compute(ParticleStore& store, const NeighborList& list, double dt);
-  // Histories of active contacts -> store (before migration); store -> slots (after a rebuild).
+  // Histories of active contacts -> store (before migration); store -> slots (after a rebuild,
+  // which also picks the wall candidates with the neighbour skin).
   void save(const ParticleStore& store, const NeighborList& list, ContactHistoryStore& out) const;
-  void load(const ParticleStore& store, const NeighborList& list, const ContactHistoryStore& in);
+  void load(const ParticleStore& store, const NeighborList& list, const ContactHistoryStore& in, double skin);
   const ContactStats& stats() const { return stats_; }
 
   // Per pair results of the last compute (read by heat conduction later).
@@ -51,6 +55,7 @@ class ContactForces {
   void pairLoop(ParticleStore& store, const NeighborList& list, double dt);
   template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
   void wallLoop(ParticleStore& store, double dt);
+  void pickWallCandidates(const ParticleStore& store, double margin);
 
   using PairFn = void (ContactForces::*)(ParticleStore&, const NeighborList&, double);
   using WallFn = void (ContactForces::*)(ParticleStore&, double);
@@ -64,6 +69,7 @@ class ContactForces {
   std::vector<Vec3> wallHistory_;  // [owned index * nwalls + wall]
   std::vector<char> wallTouch_;
   std::vector<double> wallOverlap_;
+  std::vector<int> wallCandStart_, wallCand_;  // per wall k: owned indices [start[k], start[k+1])
   ContactStats stats_;
 };
 
