@@ -177,67 +177,81 @@ double HeatTransfer::convectionHA(const ParticleStore& s, int i) const {
 void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list, const ContactForces& contacts,
                                 const MaterialTable& mats) {
   const auto& pairs = list.pairs();
-  const auto& res = contacts.pairResults();
-  const std::size_t nm = k_.size();
-  pairH_.assign(pairs.size(), 0.0);
+  const auto* res = contacts.pairResults().data();
+  const std::size_t np = pairs.size(), nm = k_.size();
+  // Every entry is written below (0 when apart): no zero fill first.
+  pairH_.resize(np);
+  double* H = pairH_.data();
+  const NeighborList::Pair* pr = pairs.data();
   const std::int64_t* mat = s.material();
   const double* r = s.radius();
   const bool liggghts = cfg_.conductionModel == cmd::ConductionModel::Liggghts;
-  if (particleConduction_)
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
-      if (res[p].overlap <= 0) continue;
-      const auto ma = static_cast<std::size_t>(mat[pairs[p].a]), mb = static_cast<std::size_t>(mat[pairs[p].b]);
-      if (liggghts) {
-        pairH_[p] = thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[pairs[p].a], r[pairs[p].b], res[p].overlap));
-      } else {
-        // areaFactor_ = (E*_sim / E*_real)^(1/3): the contact radius of the real material.
-        pairH_[p] = thermal::conductanceBatchelor(k_[ma], k_[mb], res[p].contactRadius * areaFactor_[ma * nm + mb]);
+  if (!particleConduction_) std::fill(pairH_.begin(), pairH_.end(), 0.0);
+  else if (liggghts)
+    for (std::size_t p = 0; p < np; ++p) {
+      const double d = res[p].overlap;
+      if (d <= 0) {
+        H[p] = 0;
+        continue;
       }
+      const int a = pr[p].a, b = pr[p].b;
+      const auto ma = static_cast<std::size_t>(mat[a]), mb = static_cast<std::size_t>(mat[b]);
+      H[p] = thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[a], r[b], d));
+    }
+  else
+    for (std::size_t p = 0; p < np; ++p) {
+      if (res[p].overlap <= 0) {
+        H[p] = 0;
+        continue;
+      }
+      const auto ma = static_cast<std::size_t>(mat[pr[p].a]), mb = static_cast<std::size_t>(mat[pr[p].b]);
+      // areaFactor_ = (E*_sim / E*_real)^(1/3): the contact radius of the real material.
+      H[p] = thermal::conductanceBatchelor(k_[ma], k_[mb], res[p].contactRadius * areaFactor_[ma * nm + mb]);
     }
   const auto& walls = contacts.walls();
   const int n = s.nOwned();
-  wallT_.assign(walls.size(), std::numeric_limits<double>::quiet_NaN());
-  for (std::size_t w = 0; w < walls.size(); ++w)
+  const std::size_t nw = walls.size();
+  wallT_.assign(nw, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t w = 0; w < nw; ++w)
     if (walls[w].temperature) wallT_[w] = *walls[w].temperature;
-  wallH_.assign(static_cast<std::size_t>(n) * walls.size(), 0.0);
-  for (int i = 0; i < n; ++i)
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (std::isnan(wallT_[w])) continue;
+  wallH_.assign(static_cast<std::size_t>(n) * nw, 0.0);
+  // Wall by wall, only the walls held at a temperature (the others are adiabatic).
+  for (std::size_t w = 0; w < nw; ++w) {
+    if (std::isnan(wallT_[w])) continue;
+    const auto mw = static_cast<std::size_t>(walls[w].material);
+    for (int i = 0; i < n; ++i) {
       const double d = contacts.wallOverlap(i, static_cast<int>(w));
       if (d <= 0) continue;
       const auto m = static_cast<std::size_t>(mat[i]);
-      const auto mw = static_cast<std::size_t>(walls[w].material);
       // The wall is a half space of the particle's own conductivity (DESIGN.md §4).
-      const double H = liggghts ? thermal::conductanceLiggghts(k_[m], k_[m], thermal::overlapLensAreaWall(r[i], d))
-                                : thermal::conductanceBatchelor(k_[m], k_[m], std::sqrt(r[i] * d) * areaFactor_[m * nm + mw]);
-      wallH_[static_cast<std::size_t>(i) * walls.size() + w] = H;
+      const double Hw = liggghts ? thermal::conductanceLiggghts(k_[m], k_[m], thermal::overlapLensAreaWall(r[i], d))
+                                 : thermal::conductanceBatchelor(k_[m], k_[m], std::sqrt(r[i] * d) * areaFactor_[m * nm + mw]);
+      wallH_[static_cast<std::size_t>(i) * nw + w] = Hw;
     }
+  }
   (void)mats;
 }
 
 void HeatTransfer::heatRates(ParticleStore& s, const NeighborList& list) {
+  (void)list;  // the contacts of this step were compacted by updateConductances
   const int n = s.nOwned();
-  const auto& pairs = list.pairs();
-  const auto& slots = list.slots();
   const double* T = s.col<double>(fT_);
   const double* src = s.col<double>(fSource_);
+  const int* start = contactStart_.data();
+  const int* other = contactOther_.data();
+  const double* H = contactH_.data();
   const std::size_t nw = wallT_.size();
-  q_.assign(static_cast<std::size_t>(n), 0.0);
-  ext_.assign(static_cast<std::size_t>(n), 0.0);
+  // Every entry is written below: no zero fill first.
+  q_.resize(static_cast<std::size_t>(n));
+  ext_.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     double q = 0;
-    for (int k = list.slotBegin(i); k < list.slotEnd(i); ++k) {
-      const PairSlot& sl = slots[static_cast<std::size_t>(k)];
-      const double H = pairH_[static_cast<std::size_t>(sl.pair)];
-      if (H == 0) continue;
-      const auto& p = pairs[static_cast<std::size_t>(sl.pair)];
-      const int other = sl.sign > 0 ? p.b : p.a;
-      q += H * (T[other] - T[i]);
-    }
+    const double Ti = T[i];
+    for (int k = start[i]; k < start[i + 1]; ++k) q += H[k] * (T[other[k]] - Ti);
     double wallQ = 0;
     for (std::size_t w = 0; w < nw; ++w) {
-      const double H = wallH_[static_cast<std::size_t>(i) * nw + w];
-      if (H > 0) wallQ += H * (wallT_[w] - T[i]);
+      const double h = wallH_[static_cast<std::size_t>(i) * nw + w];
+      if (h > 0) wallQ += h * (wallT_[w] - Ti);
     }
     ext_[static_cast<std::size_t>(i)] = wallQ + src[i];
     q_[static_cast<std::size_t>(i)] = q + ext_[static_cast<std::size_t>(i)];
@@ -256,10 +270,36 @@ void HeatTransfer::updateConductances(const ParticleStore& s, Comm& comm, const 
   const int n = s.nOwned();
   const std::size_t nw = wallT_.size();
   // Explicit limit of this step's conductance network; half of it keeps the decay monotone.
-  sumH_.assign(static_cast<std::size_t>(n), 0.0);
-  for (int i = 0; i < n; ++i)
-    for (int k = list.slotBegin(i); k < list.slotEnd(i); ++k)
-      sumH_[static_cast<std::size_t>(i)] += pairH_[static_cast<std::size_t>(list.slots()[static_cast<std::size_t>(k)].pair)];
+  // With it, the conducting contacts of each particle in slot order, so that heatRates (once
+  // per sub-step) walks only those, not every neighbour pair of the skin.
+  sumH_.resize(static_cast<std::size_t>(n));
+  contactStart_.resize(static_cast<std::size_t>(n) + 1);
+  // At most one entry per slot: size once, fill through raw pointers (no push_back).
+  contactOther_.resize(list.slots().size());
+  contactH_.resize(list.slots().size());
+  int* start = contactStart_.data();
+  int* other = contactOther_.data();
+  double* cH = contactH_.data();
+  const PairSlot* slots = list.slots().data();
+  const NeighborList::Pair* pairs = list.pairs().data();
+  const double* H = pairH_.data();
+  int c = 0;
+  for (int i = 0; i < n; ++i) {
+    start[i] = c;
+    double h = 0;
+    const int end = list.slotEnd(i);
+    for (int k = list.slotBegin(i); k < end; ++k) {
+      const PairSlot& sl = slots[k];
+      const double hk = H[sl.pair];
+      if (hk == 0) continue;  // apart (adding +0 to the sums changes nothing)
+      h += hk;
+      cH[c] = hk;
+      other[c] = sl.sign > 0 ? pairs[sl.pair].b : pairs[sl.pair].a;
+      ++c;
+    }
+    sumH_[static_cast<std::size_t>(i)] = h;
+  }
+  start[n] = c;
   double limit = kInf;
   for (int i = 0; i < n; ++i) {
     double h = sumH_[static_cast<std::size_t>(i)];

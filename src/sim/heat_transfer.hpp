@@ -141,6 +141,10 @@ class HeatTransfer {
   std::vector<double> areaFactor_;   // per material pair: (E*_sim / E*_real)^(1/3)
   FieldId fT_ = -1, fSource_ = -1, fShell_ = -1;
   std::vector<double> pairH_;                       // per neighbour pair (W/K)
+  // This step's conducting contacts of each owned particle in slot order (H > 0 only):
+  // [contactStart_[i], contactStart_[i+1]) into contactH_ / contactOther_ (local index).
+  std::vector<int> contactStart_, contactOther_;
+  std::vector<double> contactH_;
   std::vector<double> wallH_;                       // per owned particle x wall
   std::vector<double> wallT_;                       // per wall (NaN: adiabatic)
   std::vector<double> sumH_, q_, ext_;              // per owned particle (ext: walls + source)
