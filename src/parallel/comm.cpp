@@ -211,9 +211,13 @@ void Comm::updateGhosts(ParticleStore& store, const std::vector<FieldId>& fields
   const std::size_t bytes = store.packedBytes(fields);
   std::vector<unsigned char> out, in;
   for (const Swap& s : swaps_) {
+    if (s.sendRank < 0 && s.recvRank < 0) continue;  // no neighbour on this side
     out.resize(s.sendList.size() * bytes);
     for (std::size_t k = 0; k < s.sendList.size(); ++k) store.pack(s.sendList[k], fields, out.data() + k * bytes);
-    exchangeBytes(s.sendRank, out, s.recvRank, in);
+    // Both sides know the counts since exchangeGhosts: one message each way, no size first.
+    in.resize(static_cast<std::size_t>(s.recvCount) * bytes);
+    MPI_Sendrecv(out.data(), static_cast<int>(out.size()), MPI_BYTE, orNull(s.sendRank), 13, in.data(),
+                 static_cast<int>(in.size()), MPI_BYTE, orNull(s.recvRank), 13, comm_, MPI_STATUS_IGNORE);
     for (int k = 0; k < s.recvCount; ++k)
       store.unpack(s.recvFirst + k, fields, in.data() + static_cast<std::size_t>(k) * bytes);
   }
