@@ -11,6 +11,9 @@ endif()
 
 option(MELTDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MELTDEM_BUILD_TESTS "Build the test suite" ON)
+# OFF: no thermal or melting code in the binary (src/thermal, src/melting, sim/heat_transfer);
+# enable_heat_transfer is refused at its deck line. The test suite needs the thermal module.
+option(MELTDEM_THERMAL "Build the thermal module (heat transfer and melting)" ON)
 
 # ---- dependencies: all from Debian packages, nothing downloaded ----
 find_package(MPI REQUIRED COMPONENTS C)
@@ -45,11 +48,21 @@ if(MELTDEM_SANITIZE)
 endif()
 
 file(GLOB_RECURSE MELTDEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+if(NOT MELTDEM_THERMAL)
+  list(FILTER MELTDEM_SOURCES EXCLUDE REGEX "/src/(thermal|melting)/|/src/sim/heat_transfer\\.cpp$")
+  if(MELTDEM_BUILD_TESTS)
+    message(STATUS "MELTDEM_THERMAL=OFF: the test suite needs the thermal module and is not built")
+    set(MELTDEM_BUILD_TESTS OFF)
+  endif()
+endif()
 add_library(meltdem_lib STATIC ${MELTDEM_SOURCES})
 target_include_directories(meltdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(meltdem_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(meltdem_lib PUBLIC ${HDF5_DEFINITIONS})
 target_compile_definitions(meltdem_lib PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+if(NOT MELTDEM_THERMAL)
+  target_compile_definitions(meltdem_lib PUBLIC MELTDEM_THERMAL=0)  # core/features.hpp: 1 by default
+endif()
 target_link_libraries(meltdem_lib PUBLIC MPI::MPI_C Eigen3::Eigen ${HDF5_LIBRARIES})
 
 add_executable(meltdem apps/meltdem.cpp)

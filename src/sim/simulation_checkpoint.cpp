@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/errors.hpp"
+#include "core/features.hpp"
 #include "io/checkpoint.hpp"
 #include "sim/simulation.hpp"
 
@@ -60,7 +61,7 @@ void Simulation::writeRestart(const std::string& path) {
   st.reals["next_dump_time"] = {nextDumpTime_};
   st.reals["max_overlap_ratio"] = {maxOverlapRatio_};
   st.reals["skin"] = {skinUsed_};
-  if (heat_) {
+  if constexpr (kThermal) if (heat_) {
     const HeatBooks b = heat_->books(mpi_, store_);
     st.reals["heat_in"] = {b.heatIn};
     st.reals["heat_reference"] = {b.reference};

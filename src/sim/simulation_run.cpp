@@ -8,6 +8,7 @@
 
 #include "contact/timestep_limits.hpp"
 #include "core/errors.hpp"
+#include "core/features.hpp"
 #include "core/interrupt.hpp"
 #include "parallel/load_balance.hpp"
 #include "sim/simulation.hpp"
@@ -98,8 +99,10 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   // coordinates wrap): melting radii must not change it between simulate commands.
   if (skin_) skinUsed_ = *skin_;
   else if (skinUsed_ <= 0) skinUsed_ = rmax > 0 ? 0.5 * rmax : 1e-3;
-  if (heat_) heat_->checkExplicitShells(store_, mpi_, dt_);
-  if (heat_) heat_->checkMinimumSize(store_, mpi_);
+  if constexpr (kThermal) {
+    if (heat_) heat_->checkExplicitShells(store_, mpi_, dt_);
+    if (heat_) heat_->checkMinimumSize(store_, mpi_);
+  }
   if (!started_) {
     checkTimestep(loc);
   } else {
@@ -126,7 +129,7 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   const bool evaluated = !all;
   if (!all) computeForces();
   forcesValid_ = true;
-  if (heat_ && evaluated) {
+  if constexpr (kThermal) if (heat_ && evaluated) {
     heat_->updateConductances(store_, *comm_, list_, *contacts_, *materials_);
     const double lim = heat_->stabilityLimit();
     if (lim < 1e300)
@@ -229,7 +232,7 @@ void Simulation::invalidateList() {
 void Simulation::rebuild(bool scheduled) {
   invalidateList();
   const MigrateResult lost = comm_->migrate(store_, &history_, scheduled, [&](int i) {
-    if (heat_) heat_->bookRemoval(store_, i);
+    if constexpr (kThermal) if (heat_) heat_->bookRemoval(store_, i);
   });
   // Lost particles are reported by id; NaN positions are failures, not losses.
   bool nanLost = false;
@@ -261,7 +264,7 @@ void Simulation::rebuild(bool scheduled) {
   store_.permuteOwned(NeighborList::spatialOrder(store_, lo, hi, cutoff_));
   comm_->exchangeGhosts(store_, cutoff_);
   list_.build(store_, skinUsed_, lo, hi, cutoff_);
-  contacts_->load(store_, list_, history_);
+  contacts_->load(store_, list_, history_, skinUsed_);
   listValid_ = true;
   if (scheduled) {
     Vec3* xref = store_.col<Vec3>(fXRef_);
@@ -270,7 +273,10 @@ void Simulation::rebuild(bool scheduled) {
   ++rebuilds_;
 }
 
-HeatBooks Simulation::heatBooks() const { return heat_ ? heat_->books(mpi_, store_) : HeatBooks{}; }
+HeatBooks Simulation::heatBooks() const {
+  if constexpr (kThermal) if (heat_) return heat_->books(mpi_, store_);
+  return HeatBooks{};
+}
 
 void Simulation::validateStatusColumns() {
   static const char* kHeat[] = {"thermal_energy", "mean_temperature", "min_temperature", "max_temperature", "heat_in", "energy_error"};
@@ -424,7 +430,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
     if (std::sqrt(global[0]) > 0.5 * skinUsed_) rebuild(true);
     else comm_->updateGhosts(store_, forward);
     computeForces();
-    if (heat_) {
+    if constexpr (kThermal) if (heat_) {
       const int subBefore = heat_->subSteps();
       heat_->step(store_, *comm_, list_, *contacts_, *materials_, dt_);
       const int hot = heat_->badParticle();
@@ -483,8 +489,12 @@ void Simulation::runSteps(std::int64_t nSteps) {
   RunRecord rec;
   rec.steps = step_ - firstStep;
   rec.wallSeconds = runTimer.seconds();
-  const double np = static_cast<double>(globalCount());
+  // Touching pairs seen from owned particles, both ends counted (LIGGGHTS's contact/atom).
+  double local[2] = {static_cast<double>(store_.nOwned()), contacts_ ? static_cast<double>(contacts_->stats().contacts) : 0.0}, all[2];
+  MPI_Allreduce(local, all, 2, MPI_DOUBLE, MPI_SUM, mpi_);
+  const double np = all[0];
   rec.particleStepsPerSecond = rec.wallSeconds > 0 ? np * static_cast<double>(rec.steps) / rec.wallSeconds : 0;
+  rec.contactsPerParticle = np > 0 ? all[1] / np : 0;
   summary_.runs.push_back(rec);
   if (log_.rank0() && !opts_.quiet && opts_.progressLine) std::printf("\n");
 }
@@ -501,7 +511,7 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
   double ov = contacts_ ? contacts_->stats().maxOverlapRatio : 0, gov = 0;
   MPI_Allreduce(&ov, &gov, 1, MPI_DOUBLE, MPI_MAX, mpi_);
   HeatBooks hb;
-  if (heat_) hb = heat_->books(mpi_, store_);
+  if constexpr (kThermal) if (heat_) hb = heat_->books(mpi_, store_);
   const double wall = wall_.seconds();
   const double sps = wall > lastLogWall_ ? static_cast<double>(step_ - lastLogStep_) / (wall - lastLogWall_) : 0;
   std::vector<std::pair<std::string, double>> out;

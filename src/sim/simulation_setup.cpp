@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/errors.hpp"
+#include "core/features.hpp"
 #include "io/checkpoint.hpp"
 #include "sim/insertion.hpp"
 #include "sim/simulation.hpp"
@@ -156,7 +157,7 @@ void Simulation::apply(const cmd::Command& command) {
               notYet(c.loc, "enable_liquid_solidification yes", "the liquid cells of the builtin fluid (issue 5, second part)");
             invalidateList();
             forcesValid_ = false;
-            heat_->enableMelting(c, materialProps_, store_);
+            if constexpr (kThermal) heat_->enableMelting(c, materialProps_, store_);
             if (c.disableConduction) heat_->disableParticleConduction();
           },
           [&](const cmd::Processors& c) { processors_ = c; },
@@ -230,10 +231,13 @@ void Simulation::addParticle(const Vec3& x, const Vec3& v, const Vec3& w, double
   store_.mass()[i] = materialProps_[static_cast<std::size_t>(material)].density * 4.0 / 3.0 * M_PI * r * r * r;
   store_.material()[i] = material;
   store_.fixedFlag()[i] = fixed ? 1 : 0;
-  if (heat_) heat_->initParticle(store_, i);
+  if constexpr (kThermal) if (heat_) heat_->initParticle(store_, i);
 }
 
 void Simulation::enableHeat(const cmd::EnableHeatTransfer& c) {
+  if constexpr (!kThermal)
+    throw InputError(c.loc, "this meltdem was built without the thermal module (MELTDEM_THERMAL=OFF)",
+                     "rebuild with cmake -DMELTDEM_THERMAL=ON (the default), or remove enable_heat_transfer");
   if (heat_) throw InputError(c.loc, "enable_heat_transfer given twice", "keep one enable_heat_transfer command");
   for (std::size_t m = 0; m < materialProps_.size(); ++m)
     if (materialProps_[m].index < 0)
@@ -241,7 +245,7 @@ void Simulation::enableHeat(const cmd::EnableHeatTransfer& c) {
                        "give every material its material_properties (with thermalConductivity and thermalCapacity) first");
   invalidateList();
   forcesValid_ = false;
-  heat_ = std::make_unique<HeatTransfer>(c, materialProps_, store_);
+  if constexpr (kThermal) heat_ = std::make_unique<HeatTransfer>(c, materialProps_, store_);
 }
 
 void Simulation::setProperty(const cmd::SetParticleProperty& c) {
@@ -252,8 +256,10 @@ void Simulation::setProperty(const cmd::SetParticleProperty& c) {
       if (r.def.name == *c.region) region = &r;
   for (int i = 0; i < store_.nOwned(); ++i) {
     if (region && !region->contains(store_.x()[i])) continue;
-    if (c.property == cmd::ParticleProperty::Temperature) heat_->setTemperature(store_, i, c.value);
-    else heat_->setHeatSource(store_, i, c.value);
+    if constexpr (kThermal) {
+      if (c.property == cmd::ParticleProperty::Temperature) heat_->setTemperature(store_, i, c.value);
+      else heat_->setHeatSource(store_, i, c.value);
+    }
   }
 }
 

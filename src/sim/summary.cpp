@@ -30,7 +30,8 @@ std::string Summary::toJson() const {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     s += i ? ", " : "";
     s += "{\"steps\": " + std::to_string(runs[i].steps) + ", \"wall_s\": " + num(runs[i].wallSeconds) +
-         ", \"particle_steps_per_s\": " + num(runs[i].particleStepsPerSecond) + "}";
+         ", \"particle_steps_per_s\": " + num(runs[i].particleStepsPerSecond) +
+         ", \"contacts_per_particle\": " + num(runs[i].contactsPerParticle) + "}";
   }
   s += "]\n}\n";
   return s;

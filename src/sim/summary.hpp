@@ -15,6 +15,7 @@ struct RunRecord {
   std::int64_t steps = 0;
   double wallSeconds = 0;
   double particleStepsPerSecond = 0;
+  double contactsPerParticle = 0;  // particle-particle contacts per particle at the run's end
 };
 
 struct Summary {
