@@ -8,6 +8,7 @@
   bench_util.py scaling RESULTS     the strong-scaling table
   bench_util.py heat RESULTS        the heat-transfer overhead table
   bench_util.py compare RESULTS     the meltdem vs LIGGGHTS table
+  bench_util.py contacts RESULTS    exit 1 unless both codes see the same contacts/particle (2 %)
   bench_util.py physics RESULTS     settled-bed and heat observables of both codes
   bench_util.py warnings RESULTS    warnings and errors printed by the runs
 """
@@ -147,9 +148,10 @@ def parse_meltdem(run_dir, bed):
             rows.append(dict(zip(names, cells)))
     runs = summ["runs"]
     phases = {"mech": ["mech"], "heat": ["heat"], "mech+heat": ["mech", "heat"]}[bed["timed"]]
-    if len(runs) != 1 + len(phases):
-        raise SystemExit(f"bench_util: {out}/summary.json has {len(runs)} runs, expected {1 + len(phases)}")
-    settle_steps = runs[0]["steps"]
+    nsettle = 1 if bed.get("settle_steps", 1) > 0 else 0  # bed_deck.py --settle 0: no settle block
+    if len(runs) != nsettle + len(phases):
+        raise SystemExit(f"bench_util: {out}/summary.json has {len(runs)} runs, expected {nsettle + len(phases)}")
+    settle_steps = runs[0]["steps"] if nsettle else 0
 
     def row_at(step):
         best = None
@@ -161,18 +163,18 @@ def parse_meltdem(run_dir, bed):
     def val(r, key):
         return float(r[key]) if r is not None and key in r and r[key] != "" else None
 
-    peak_ke = max(float(r["ke"]) for r in rows[: [int(float(r["step"])) for r in rows].index(settle_steps) + 1])
+    peak_ke = max((float(r["ke"]) for r in rows if int(float(r["step"])) <= settle_steps), default=None)
     settle_row = row_at(settle_steps)
     blocks = []
     step = settle_steps
-    for phase, run in zip(phases, runs[1:]):
+    for phase, run in zip(phases, runs[nsettle:]):
         start = row_at(step)
         step += run["steps"]
         end = row_at(step)
         b = {"phase": phase, "steps": run["steps"], "wall_s": run["wall_s"],
              "particle_steps_per_s": run["particle_steps_per_s"],
              "ke_end": val(end, "ke"), "max_overlap_ratio": val(end, "max_overlap_ratio"),
-             "contacts_per_particle": None, "contacts_note": "meltdem does not report contacts"}
+             "contacts_per_particle": run.get("contacts_per_particle")}
         if phase == "heat":
             b["mean_T_end"] = val(end, "id_heat.mean_temperature")
             b["max_T_end"] = val(end, "id_heat.max_temperature")
@@ -183,7 +185,7 @@ def parse_meltdem(run_dir, bed):
             b["energy_error_end"] = val(end, "id_heat.energy_error")
         blocks.append(b)
     common = {"particles": summ["particles"], "lost_particles": summ.get("lost_particles"),
-              "settle_steps": settle_steps, "settle_wall_s": runs[0]["wall_s"],
+              "settle_steps": settle_steps, "settle_wall_s": runs[0]["wall_s"] if nsettle else 0.0,
               "peak_ke": peak_ke, "settle_ke": val(settle_row, "ke"), "checksum": summ.get("checksum"),
               "parse_notes": notes}
     return common, blocks
@@ -275,7 +277,7 @@ def cmd_record(results, kv):
             f.write(json.dumps(rec) + "\n")
             print(f"  {code:8s} {rec['case']:15s} ranks {rec['ranks']} rep {rec['rep']}: {rec['steps']} steps in "
                   f"{rec['wall_s']:.3f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s); settle ke "
-                  f"{common['settle_ke']:.3g} J (peak {common['peak_ke']:.3g} J); cpu/wall per rank "
+                  f"{fmt(common['settle_ke'], '.3g')} J (peak {fmt(common['peak_ke'], '.3g')} J); cpu/wall per rank "
                   f"{', '.join(fmt(c, '.2f') for c in rec['cpu_share'])}; load {rec['load']}")
 
 
@@ -363,42 +365,61 @@ def cmd_heat(results):
 
 def cmd_compare(results):
     recs = load(results)
-    g = group(recs, "code", "case", "ranks")
+    g = group(recs, "code", "case", "n", "ranks")
     speed = {k: median(r["particle_steps_per_s"] for r in rs) for k, rs in g.items()}
     rows = []
-    for (code, case, p), rs in sorted(g.items(), key=lambda kv: (kv[0][1], kv[0][2], kv[0][0] != "meltdem")):
+    for (code, case, n, p), rs in sorted(g.items(), key=lambda kv: (kv[0][2], kv[0][1], kv[0][3], kv[0][0] != "meltdem")):
         t = median(r["wall_s"] for r in rs)
         cpp = median(r.get("contacts_per_particle") for r in rs)
         rss = median(max(x for x in r["rss_kb"] if x) for r in rs) / 1024
-        other = speed.get(("liggghts", case if code == "meltdem" else case, p))
-        ratio = f"{speed[(code, case, p)] / other:.3f}" if code == "meltdem" and other else ("1 (ref)" if code == "liggghts" else "n/a")
+        bpp = median(sum(x for x in r["rss_kb"] if x) * 1024 / r["particles"] for r in rs)
+        other = speed.get(("liggghts", case, n, p))
+        ratio = f"{speed[(code, case, n, p)] / other:.2f}" if code == "meltdem" and other else ("1 (ref)" if code == "liggghts" else "n/a")
+        one = speed.get((code, case, n, 1))
+        eff = f"{speed[(code, case, n, p)] / (p * one):.2f}" if one and p > 1 else "-"
         rows.append([code, case, rs[0]["particles"], p, len(rs), f"{t:.3f}", runs_str(rs),
-                     f"{speed[(code, case, p)]:.3g}", fmt(cpp, ".3f"), f"{rss:.1f}", ratio])
-    print("\nmeltdem vs LIGGGHTS 3.8, same settled bed, timed steps after the settle (medians):")
+                     f"{speed[(code, case, n, p)]:.3g}", fmt(cpp, ".3f"), f"{rss:.1f}", f"{bpp:.0f}", ratio, eff])
+    print("\nmeltdem vs LIGGGHTS 3.8, same settled bed, timed steps (medians over the repetitions):")
     table(["code", "case", "N", "ranks", "runs", "median wall s", "wall s of each run", "particle-steps/s",
-           "contacts/particle", "peak RSS/rank MiB", "meltdem/LIGGGHTS speed"], rows)
-    print("contacts/particle: particle-particle contacts per particle at the end of the timed run; meltdem does not\n"
-          "report contacts (n/a). peak RSS: the largest rank's maximum resident set size over the whole run\n"
-          "(settle included), median over runs. speed ratio > 1: meltdem is faster.")
-    if any(r["code"] == "meltdem" and r.get("timed") == "mech+heat" for r in recs):
-        print("meltdem ran mech and heat in one launch (settle, mech block, enable_heat_transfer, heat block): its\n"
-              "heat rows time the second block on the same bed, and both rows share the launch's peak RSS.")
+           "contacts/particle", "peak RSS/rank MiB", "RSS B/particle", "meltdem/LIGGGHTS", "par. eff."], rows)
+    print("contacts/particle: particle-particle contacts per particle at the end of the timed run (both ends counted;\n"
+          "LIGGGHTS: compute contact/atom). peak RSS: the largest rank's maximum resident set size over the launch;\n"
+          "RSS B/particle: the ranks' sum / N. meltdem/LIGGGHTS: ratio of particle-steps/s (> 1: meltdem is faster).\n"
+          "par. eff.: speed on P ranks / (P x speed on 1 rank) of the same code.")
+
+
+def cmd_contacts(results):
+    """Exit status 1 unless both codes see the same contacts per particle within 2 %."""
+    g = group(load(results), "code", "case", "n", "ranks")
+    bad = []
+    for (code, case, n, p), rs in sorted(g.items()):
+        if code != "meltdem" or ("liggghts", case, n, p) not in g:
+            continue
+        a = median(r.get("contacts_per_particle") for r in rs)
+        b = median(r.get("contacts_per_particle") for r in g[("liggghts", case, n, p)])
+        ok = a is not None and b is not None and abs(a / b - 1) <= 0.02
+        print(f"contacts per particle, {case}, N={n}, {p} rank(s): meltdem {fmt(a, '.3f')}, LIGGGHTS {fmt(b, '.3f')}: "
+              + (f"{100 * (a / b - 1):+.2f} %, within 2 %" if ok else "NOT within 2 % (the comparison is not like for like)"))
+        if not ok:
+            bad.append((case, n, p))
+    if bad:
+        sys.exit(1)
 
 
 def cmd_physics(results):
     recs = load(results)
-    g = group(recs, "code", "case", "ranks")
+    g = group(recs, "code", "case", "n", "ranks")
     rows = []
-    for (code, case, p), rs in sorted(g.items(), key=lambda kv: (kv[0][1], kv[0][2], kv[0][0] != "meltdem")):
+    for (code, case, n, p), rs in sorted(g.items(), key=lambda kv: (kv[0][2], kv[0][1], kv[0][3], kv[0][0] != "meltdem")):
         def m(k):
             return median(r.get(k) for r in rs)
         dT = median((r["mean_T_end"] - r["mean_T_start"]) if r.get("mean_T_end") is not None and r.get("mean_T_start") is not None else None for r in rs)
-        rows.append([code, case, p, fmt(m("peak_ke"), ".4g"), fmt(m("settle_ke"), ".3g"), fmt(m("ke_end"), ".3g"),
+        rows.append([code, case, n, p, fmt(m("peak_ke"), ".4g"), fmt(m("settle_ke"), ".3g"), fmt(m("ke_end"), ".3g"),
                      fmt(m("contacts_per_particle"), ".3f"), fmt(m("contacts_per_particle_geom"), ".3f"),
                      fmt(m("wall_contacts_per_particle"), ".3f"), fmt(m("max_overlap_ratio"), ".4f"),
                      fmt(dT, ".3e"), fmt(m("max_T_end"), ".3f")])
     print("\nPhysics of the two codes on the same bed (medians over runs):")
-    table(["code", "case", "ranks", "peak ke J (settle)", "ke J end of settle", "ke J end of timed",
+    table(["code", "case", "N", "ranks", "peak ke J (settle)", "ke J end of settle", "ke J end of timed",
            "contacts/particle (reported)", "contacts/particle (from dump)", "wall contacts/particle",
            "max overlap/r", "mean T rise K (timed)", "max T K"], rows)
     print("ke: translational + rotational. meltdem: max_overlap_ratio column of thermo.csv (particles and walls);\n"
@@ -421,7 +442,7 @@ def main():
     cmd, results = sys.argv[1], sys.argv[2]
     if cmd == "record":
         cmd_record(results, sys.argv[3:])
-    elif cmd in ("scaling", "heat", "compare", "physics", "warnings"):
+    elif cmd in ("scaling", "heat", "compare", "contacts", "physics", "warnings"):
         globals()["cmd_" + cmd](results)
     else:
         sys.exit(__doc__)

@@ -33,6 +33,20 @@ need_gnu_time() {
   fi
 }
 
+# need_liggghts: Debian's LIGGGHTS 3.8 (apt-get install liggghts) unless it is on PATH.
+need_liggghts() {
+  if ! command -v liggghts >/dev/null; then
+    note "installing LIGGGHTS (apt-get install liggghts)"
+    local sudo=""; [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends liggghts >"$WORK/apt.log" 2>&1 ||
+      { $sudo apt-get update -q >>"$WORK/apt.log" 2>&1 &&
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends liggghts >>"$WORK/apt.log" 2>&1; } ||
+      { tail -5 "$WORK/apt.log" >&2; die "could not install liggghts"; }
+  fi
+  command -v liggghts >/dev/null || die "no liggghts binary after the install (dpkg -L liggghts | grep bin)"
+  note "LIGGGHTS: $(command -v liggghts), package $(dpkg-query -W -f='${Version}' liggghts 2>/dev/null || echo '?')"
+}
+
 # build_meltdem: scripts/setup.sh (installs what is missing; ninja rebuilds only if sources
 # changed), then copies the binary into WORK so that a concurrent rebuild cannot change it
 # under the benchmark. BENCH_NO_BUILD=1 skips setup.sh when build/release/meltdem exists;
@@ -102,5 +116,5 @@ run_liggghts() {
 record() { python3 "$BENCH_DIR/bench_util.py" record "$RESULTS" "$@"; }
 
 machine_note() {
-  note "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+  note "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 }
