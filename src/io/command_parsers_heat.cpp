@@ -1,5 +1,6 @@
 // enable_heat_transfer, enable_particle_melting: fully validated now, executed by the
 // heat-transfer and melting modules of later issues.
+#include "core/features.hpp"
 #include "io/command_parsers.hpp"
 #include "io/command_parsers_common.hpp"
 #include "io/expr.hpp"
@@ -23,6 +24,9 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
           {"maximum_particle_temperature", 1, "a temperature > 0 (K)"}});
   cmd::EnableHeatTransfer h;
   h.loc = a.cmdLoc();
+  if constexpr (!kThermal)
+    c.error(h.loc, "this meltdem was built without the thermal module (MELTDEM_THERMAL=OFF)",
+            "rebuild with cmake -DMELTDEM_THERMAL=ON (the default), or remove enable_heat_transfer");
   a.require("initial_particle_temperature");
   const auto t0 = a.number("initial_particle_temperature", positive());
   if (t0) h.initialParticleTemperature = *t0;
