@@ -196,31 +196,33 @@ void Simulation::checkTimestep(const SourceLoc& loc) {
 }
 
 void Simulation::checkMeltingRemnants(double tRayInserted) {
-  // A melting particle shrinks down to the deletion radius, and its Rayleigh time shrinks
-  // with it (t_R is proportional to r): the remnant just above the threshold is the
-  // stiffest body of the run. Only a warning: remnants spend a short time near the
-  // threshold and are seldom loaded, so decks like the seed's example run; if one is
-  // squeezed while unresolved, the overlap guard stops the run naming it.
-  if (!heat_ || !heat_->melting() || tRayInserted >= 1e300) return;
-  const double rDel = heat_->deletionRadius();
-  double tRay = 1e300;
-  for (int i = 0; i < store_.nOwned(); ++i) {
-    if (store_.fixedFlag()[i]) continue;
-    const auto& m = materials_->materials[static_cast<std::size_t>(store_.material()[i])];
-    tRay = std::min(tRay, contact::rayleighTime(std::min(rDel, store_.radius()[i]), m.density, m.youngsModulus, m.poissonsRatio));
+  if constexpr (kThermal) {  // deletionRadius() lives in the thermal module
+    // A melting particle shrinks down to the deletion radius, and its Rayleigh time shrinks
+    // with it (t_R is proportional to r): the remnant just above the threshold is the
+    // stiffest body of the run. Only a warning: remnants spend a short time near the
+    // threshold and are seldom loaded, so decks like the seed's example run; if one is
+    // squeezed while unresolved, the overlap guard stops the run naming it.
+    if (!heat_ || !heat_->melting() || tRayInserted >= 1e300) return;
+    const double rDel = heat_->deletionRadius();
+    double tRay = 1e300;
+    for (int i = 0; i < store_.nOwned(); ++i) {
+      if (store_.fixedFlag()[i]) continue;
+      const auto& m = materials_->materials[static_cast<std::size_t>(store_.material()[i])];
+      tRay = std::min(tRay, contact::rayleighTime(std::min(rDel, store_.radius()[i]), m.density, m.youngsModulus, m.poissonsRatio));
+    }
+    double g = 1e300;
+    MPI_Allreduce(&tRay, &g, 1, MPI_DOUBLE, MPI_MIN, mpi_);
+    if (g >= 1e300) return;
+    const double rOk = rDel * dt_ / (checkTs_.rayleighFraction * g);  // t_R scales with r
+    const SourceLoc& where = heat_->meltingLoc();
+    const std::string what = "melting particles shrink to the deletion radius " + fmt(rDel) + " m, where the Rayleigh time is " + fmt(g) +
+                             " s, and the time step is " + fmt(dt_ / g, 3) + " of it";
+    const std::string fix = "raise minimum_radius to " + fmt(rOk, 3) + " m (or minimum_volume to " + fmt(4.0 / 3.0 * M_PI * rOk * rOk * rOk, 3) +
+                            " m^3), or use a time step below " + fmt(checkTs_.rayleighFraction * g) + " s";
+    if (dt_ > checkTs_.rayleighFraction * g)
+      log_.warn(where.str() + ": " + what + (dt_ > g ? " (above 1: a loaded remnant would be unstable)" : "") +
+                ", above rayleigh_fraction " + fmt(checkTs_.rayleighFraction) + "; " + fix);
   }
-  double g = 1e300;
-  MPI_Allreduce(&tRay, &g, 1, MPI_DOUBLE, MPI_MIN, mpi_);
-  if (g >= 1e300) return;
-  const double rOk = rDel * dt_ / (checkTs_.rayleighFraction * g);  // t_R scales with r
-  const SourceLoc& where = heat_->meltingLoc();
-  const std::string what = "melting particles shrink to the deletion radius " + fmt(rDel) + " m, where the Rayleigh time is " + fmt(g) +
-                           " s, and the time step is " + fmt(dt_ / g, 3) + " of it";
-  const std::string fix = "raise minimum_radius to " + fmt(rOk, 3) + " m (or minimum_volume to " + fmt(4.0 / 3.0 * M_PI * rOk * rOk * rOk, 3) +
-                          " m^3), or use a time step below " + fmt(checkTs_.rayleighFraction * g) + " s";
-  if (dt_ > checkTs_.rayleighFraction * g)
-    log_.warn(where.str() + ": " + what + (dt_ > g ? " (above 1: a loaded remnant would be unstable)" : "") +
-              ", above rayleigh_fraction " + fmt(checkTs_.rayleighFraction) + "; " + fix);
 }
 
 void Simulation::invalidateList() {
