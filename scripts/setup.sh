@@ -8,7 +8,8 @@ preset="${1:-release}"
 packages=(g++ cmake ninja-build pkg-config git
           openmpi-bin libopenmpi-dev libhdf5-openmpi-dev hdf5-tools
           libeigen3-dev libcli11-dev libgtest-dev
-          python3 python3-numpy python3-matplotlib python3-h5py)
+          python3 python3-numpy python3-matplotlib python3-h5py
+          clang libclang-rt-14-dev)  # the deck fuzzer (tests/stability/fuzz_deck.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

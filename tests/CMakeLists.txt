@@ -1,6 +1,8 @@
 # Tests: GoogleTest executables registered with CTest.
 #   tests/unit/test_*.cpp    one executable per file, run serially (MPI singleton)
 #   tests/verify/test_*.cpp  physics against analytic answers, one executable per file
+#   tests/stability/test_*.cpp  stiff and extreme cases (issue 7), one executable per file
+#   tests/stability/fuzz_deck.sh  the deck parser under libFuzzer for 60 s (needs clang)
 #   tests/mpi/test_*.cpp     run under mpirun at 1, 2 and 4 ranks
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -32,6 +34,12 @@ endfunction()
 
 meltdem_serial_tests(unit)
 meltdem_serial_tests(verify)
+meltdem_serial_tests(stability)
+
+# Fails (does not skip) when clang or libFuzzer is missing: scripts/setup.sh installs them.
+add_test(NAME stability.fuzz_deck
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/fuzz_deck.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 60)
+set_tests_properties(stability.fuzz_deck PROPERTIES LABELS stability TIMEOUT 900)
 
 file(GLOB mpi_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cpp)
 foreach(src ${mpi_srcs})

@@ -8,8 +8,11 @@
 namespace meltdem::io {
 
 namespace {
-const std::vector<std::string> kStatusColumns{"time", "step", "particles", "ke",
-                                              "max_overlap_ratio", "wall_s", "steps_per_s"};
+const std::vector<std::string> kStatusColumns{
+    "time",          "step",           "particles",         "ke",
+    "mech_energy",   "mech_energy_drift", "momentum_drift", "max_overlap_ratio",
+    "dt_rayleigh_fraction", "dt_hertz_fraction", "dt_thermal_fraction", "wall_s",
+    "steps_per_s"};
 const std::vector<std::string> kHeatMembers{
     "thermal_energy", "mean_temperature", "min_temperature", "max_temperature",
     "heat_in",        "energy_error",     "molten_mass",     "removed_mass",

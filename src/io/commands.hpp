@@ -77,7 +77,7 @@ struct CheckTimestep {
   SourceLoc loc;
   double rayleighFraction = 0.2;  // warn above this fraction of the Rayleigh time
   double hertzFraction = 0.1;     // warn above this fraction of the Hertz contact time
-  double maximumOverlap = 0.05;   // warn when an overlap exceeds this fraction of R*
+  double maximumOverlap = 0.1;    // warn once when an overlap exceeds this fraction of the radius
 };
 
 struct NeighborSkin {

@@ -25,6 +25,7 @@
 #include "sim/heat_transfer.hpp"
 #include "sim/material_table.hpp"
 #include "sim/region.hpp"
+#include "sim/run_errors.hpp"
 #include "sim/summary.hpp"
 #include "io/dump.hpp"
 
@@ -75,6 +76,10 @@ class Simulation {
   std::int64_t globalCount() const;
   // Force wall `k` exerts on the particles at the last force evaluation, summed over ranks.
   Vec3 wallForce(int k) const;
+  // Mechanical energy and momentum books of the current state over all ranks (collective).
+  MechanicsSums mechanics() const;
+  // Worst live error measures so far and the drift references (as logged).
+  const ErrorTracker& errors() const { return errors_; }
 
  private:
   // Command handlers (simulation_setup.cpp).
@@ -114,7 +119,25 @@ class Simulation {
   void computeForces();
   void runSteps(std::int64_t n);
   void writeThermo(bool force);
-  std::vector<std::pair<std::string, double>> thermoValues() const;
+  // Live error measures (simulation_errors.cpp). One global sample per log line.
+  struct LiveSample {
+    MechanicsSums mech;
+    ErrorTracker::Drifts drift;
+    double particles = 0, maxOverlapRatio = 0;
+    double dtRayleigh = 0, dtHertz = 0, dtThermal = 0;
+    HeatBooks books;
+  };
+  LiveSample liveSample();  // collective; updates errors_
+  // Smallest Rayleigh time of the moving particles and Hertz contact time at approach
+  // speeds vPair (particle pairs) and vWall (walls); 1e300 where there is none. Collective.
+  struct ContactTimes {
+    double rayleigh = 1e300, hertz = 1e300;
+  };
+  ContactTimes contactTimes(double vPair, double vWall) const;
+  // Collective, with the global maximum overlap ratio of the force evaluation at `step`:
+  // warns once per run above 10 % of the radius, stops the run above 50 %, naming the pair.
+  void checkOverlap(double globalMaxRatio, std::int64_t step);
+  std::vector<std::pair<std::string, double>> thermoValues(const LiveSample& s) const;
   void failEverywhere(bool localFailed, const std::string& localMessage);
 
   MPI_Comm mpi_;
@@ -141,8 +164,9 @@ class Simulation {
   std::optional<cmd::Balance> balance_;
   Vec3 gravity_{0, 0, 0};
   double logInterval_ = 0;
-  std::vector<std::string> statusColumns_{"time", "step", "particles", "ke", "max_overlap_ratio",
-                                          "wall_s", "steps_per_s"};
+  std::vector<std::string> statusColumns_{"time",        "step",          "particles",         "ke",
+                                          "mech_energy", "mech_energy_drift", "max_overlap_ratio", "dt_hertz_fraction",
+                                          "wall_s",      "steps_per_s"};
   SourceLoc statusLoc_;
   bool started_ = false;  // a simulate command has run
   bool wallsChanged_ = false;
@@ -170,6 +194,7 @@ class Simulation {
   std::int64_t rebuilds_ = 0;
   double maxOverlapRatio_ = 0;
   bool overlapWarned_ = false;
+  ErrorTracker errors_;
   WallTimer wall_;
   double nextLogTime_ = 0;
   std::int64_t lastLogStep_ = 0;

@@ -59,7 +59,11 @@ void Simulation::writeRestart(const std::string& path) {
   st.reals["next_log_time"] = {nextLogTime_};
   st.reals["next_restart_time"] = {nextRestartTime_};
   st.reals["next_dump_time"] = {nextDumpTime_};
-  st.reals["max_overlap_ratio"] = {maxOverlapRatio_};
+  // The overlap of the force evaluation just done is checked only at the next step.
+  double ov = contacts_ ? contacts_->stats().maxOverlapRatio : 0, gov = 0;
+  MPI_Allreduce(&ov, &gov, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+  st.reals["max_overlap_ratio"] = {std::max(maxOverlapRatio_, gov)};
+  st.reals["error_books"] = errors_.pack();
   st.reals["skin"] = {skinUsed_};
   if constexpr (kThermal) if (heat_) {
     const HeatBooks b = heat_->books(mpi_, store_);
@@ -116,6 +120,7 @@ void Simulation::loadRestart(const std::string& path, const SourceLoc& loc) {
   nextRestartTime_ = scalar(st, "next_restart_time");
   nextDumpTime_ = scalar(st, "next_dump_time");
   maxOverlapRatio_ = scalar(st, "max_overlap_ratio");
+  if (const auto it = st.reals.find("error_books"); it != st.reals.end()) errors_.unpack(it->second);
   skinUsed_ = scalar(st, "skin", 0.0);
   if (heat_) {
     const double own = rank_ == 0 ? 1.0 : 0.0;  // the totals go to rank 0

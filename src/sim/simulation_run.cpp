@@ -144,7 +144,6 @@ void Simulation::prepareRun(const SourceLoc& loc) {
 void Simulation::checkTimestep(const SourceLoc& loc) {
   // Smallest Rayleigh time over the particles present, and the Hertz contact time at the
   // highest speed we can foresee (twice the fastest particle, or a fall through the domain).
-  double tRay = 1e300, tHertz = 1e300;
   double vmax = 0;
   for (int i = 0; i < store_.nOwned(); ++i) vmax = std::max(vmax, store_.v()[i].norm());
   double gv = 0;
@@ -155,25 +154,8 @@ void Simulation::checkTimestep(const SourceLoc& loc) {
     fall = std::sqrt(2 * gravity_.norm() * std::abs(ext.dot(gravity_.normalized())));
   }
   const double vImpact = std::max(2 * gv, fall);
-  for (int i = 0; i < store_.nOwned(); ++i) {
-    if (store_.fixedFlag()[i]) continue;  // a fixed particle neither vibrates nor impacts
-    const auto& m = materials_->materials[static_cast<std::size_t>(store_.material()[i])];
-    const double r = store_.radius()[i];
-    tRay = std::min(tRay, contact::rayleighTime(r, m.density, m.youngsModulus, m.poissonsRatio));
-    if (vImpact > 0) {
-      const auto& pp = materials_->particlePair(static_cast<int>(store_.material()[i]), static_cast<int>(store_.material()[i]));
-      const double mass = store_.mass()[i];
-      tHertz = std::min(tHertz, contact::hertzContactTime(0.5 * mass, 0.5 * r, pp.Estar, vImpact));
-      for (const auto& w : walls_) {
-        const auto& wp = materials_->wallPair(static_cast<int>(store_.material()[i]), w.material);
-        tHertz = std::min(tHertz, contact::hertzContactTime(mass, r, wp.Estar, vImpact));
-      }
-    }
-  }
-  double buf[2] = {tRay, tHertz}, gbuf[2];
-  MPI_Allreduce(buf, gbuf, 2, MPI_DOUBLE, MPI_MIN, mpi_);
-  tRay = gbuf[0];
-  tHertz = gbuf[1];
+  const ContactTimes times = contactTimes(vImpact, vImpact);
+  const double tRay = times.rayleigh, tHertz = times.hertz;
   if (tRay >= 1e300) return;  // no particles yet
   std::ostringstream s;
   s << "time step " << fmt(dt_) << " s = " << fmt(dt_ / tRay, 3) << " x Rayleigh time (" << fmt(tRay) << " s)";
@@ -186,7 +168,8 @@ void Simulation::checkTimestep(const SourceLoc& loc) {
                          fmt(checkTs_.rayleighFraction) + "), or soften youngsModulus");
   if (dt_ > tHertz)
     throw InputError(where, "simulation_timestep " + fmt(dt_) + " s exceeds the Hertz contact time " + fmt(tHertz) + " s: contacts would be missed",
-                     "use a time step below " + fmt(checkTs_.hertzFraction * tHertz) + " s");
+                     "use a time step below " + fmt(checkTs_.hertzFraction * tHertz) + " s (hertz_fraction " +
+                         fmt(checkTs_.hertzFraction) + "), or soften youngsModulus (the contact time grows as E^-2/5)");
   if (dt_ > checkTs_.rayleighFraction * tRay)
     log_.warn(where.str() + ": time step is " + fmt(dt_ / tRay, 3) + " of the Rayleigh time, above rayleigh_fraction " + fmt(checkTs_.rayleighFraction));
   if (dt_ > checkTs_.hertzFraction * tHertz)
@@ -284,6 +267,9 @@ void Simulation::validateStatusColumns() {
   static const char* kHeat[] = {"thermal_energy", "mean_temperature", "min_temperature", "max_temperature", "heat_in", "energy_error"};
   static const char* kMelt[] = {"molten_mass", "removed_mass", "liquid_mass", "solidified_mass", "mass_error"};
   for (const auto& col : statusColumns_) {
+    if (col == "dt_thermal_fraction" && !heat_)
+      throw InputError(statusLoc_, "status_style column 'dt_thermal_fraction' needs enable_heat_transfer",
+                       "remove the column, or add enable_heat_transfer before simulate");
     if (col.rfind("id_", 0) != 0) continue;
     const auto dot = col.find('.');
     const std::string id = col.substr(3, dot == std::string::npos ? std::string::npos : dot - 3);
@@ -360,7 +346,6 @@ void Simulation::computeForces() {
   const double* m = store_.mass();
   if (gravity_.squaredNorm() > 0)
     for (int i = 0; i < n; ++i) f[i] += m[i] * gravity_;
-  maxOverlapRatio_ = std::max(maxOverlapRatio_, contacts_->stats().maxOverlapRatio);
 }
 
 void Simulation::runSteps(std::int64_t nSteps) {
@@ -400,8 +385,11 @@ void Simulation::runSteps(std::int64_t nSteps) {
       if (!(d2 <= 1e300)) bad = i;
       maxDisp2 = std::max(maxDisp2, d2);
     }
-    double local[3] = {maxDisp2, bad >= 0 ? 1.0 : 0.0, interruptRequested() ? 1.0 : 0.0}, global[3];
-    MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_MAX, mpi_);
+    // The overlap of the last force evaluation rides on this reduction (no extra collective).
+    double local[4] = {maxDisp2, bad >= 0 ? 1.0 : 0.0, interruptRequested() ? 1.0 : 0.0, contacts_->stats().maxOverlapRatio},
+           global[4];
+    MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_MAX, mpi_);
+    checkOverlap(global[3], step_);
     ++step_;
     time_ += dt_;
     if (global[1] > 0) {
@@ -464,15 +452,6 @@ void Simulation::runSteps(std::int64_t nSteps) {
         w2[i] += (halfDt / (0.4 * m2[i] * r2[i] * r2[i])) * t2[i];
       }
     }
-    const auto& st = contacts_->stats();
-    if (st.maxOverlapRatio > 0.5) {
-      std::ostringstream s;
-      s << "overlap of " << fmt(100 * st.maxOverlapRatio, 4) << " % of the radius between particle " << st.maxOverlapIdA << " and "
-        << (st.maxOverlapIdB < 0 ? "wall " + std::to_string(-1 - st.maxOverlapIdB) : "particle " + std::to_string(st.maxOverlapIdB))
-        << " at step " << step_ << ": the contacts are far too soft for this impact; reduce simulation_timestep, raise youngsModulus or lower the velocities"
-        << (heat_ && heat_->melting() ? " (a melting remnant: raise minimum_radius)" : "");
-      failEverywhere(true, s.str());
-    }
     if (heat_ && heat_->melting()) removeMelted();
     if (balance_ && balance_->every > 0 && step_ % balance_->every == 0) balanceLoad();
     periodicOutputs();
@@ -488,6 +467,13 @@ void Simulation::runSteps(std::int64_t nSteps) {
     }
   }
   inSimulate_ = false;
+  {
+    // The last force evaluation of the run has not been checked yet.
+    const double ov = contacts_->stats().maxOverlapRatio;
+    double gov = 0;
+    MPI_Allreduce(&ov, &gov, 1, MPI_DOUBLE, MPI_MAX, mpi_);
+    checkOverlap(gov, step_);
+  }
   RunRecord rec;
   rec.steps = step_ - firstStep;
   rec.wallSeconds = runTimer.seconds();
@@ -501,19 +487,8 @@ void Simulation::runSteps(std::int64_t nSteps) {
   if (log_.rank0() && !opts_.quiet && opts_.progressLine) std::printf("\n");
 }
 
-std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
-  const int n = store_.nOwned();
-  double ke = 0;
-  for (int i = 0; i < n; ++i) {
-    const double m = store_.mass()[i], r = store_.radius()[i];
-    ke += 0.5 * m * store_.v()[i].squaredNorm() + 0.5 * 0.4 * m * r * r * store_.omega()[i].squaredNorm();
-  }
-  double local[2] = {ke, static_cast<double>(n)}, global[2];
-  MPI_Allreduce(local, global, 2, MPI_DOUBLE, MPI_SUM, mpi_);
-  double ov = contacts_ ? contacts_->stats().maxOverlapRatio : 0, gov = 0;
-  MPI_Allreduce(&ov, &gov, 1, MPI_DOUBLE, MPI_MAX, mpi_);
-  HeatBooks hb;
-  if constexpr (kThermal) if (heat_) hb = heat_->books(mpi_, store_);
+std::vector<std::pair<std::string, double>> Simulation::thermoValues(const LiveSample& ls) const {
+  const HeatBooks& hb = ls.books;
   const double wall = wall_.seconds();
   const double sps = wall > lastLogWall_ ? static_cast<double>(step_ - lastLogStep_) / (wall - lastLogWall_) : 0;
   std::vector<std::pair<std::string, double>> out;
@@ -521,9 +496,15 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
     double val = 0;
     if (col == "time") val = time_;
     else if (col == "step") val = static_cast<double>(step_);
-    else if (col == "particles") val = global[1];
-    else if (col == "ke") val = global[0];
-    else if (col == "max_overlap_ratio") val = gov;
+    else if (col == "particles") val = ls.particles;
+    else if (col == "ke") val = ls.mech.kinetic + ls.mech.rotational;
+    else if (col == "max_overlap_ratio") val = ls.maxOverlapRatio;
+    else if (col == "mech_energy") val = ls.mech.mechanical();
+    else if (col == "mech_energy_drift") val = ls.drift.mechEnergy;
+    else if (col == "momentum_drift") val = ls.drift.momentum;
+    else if (col == "dt_rayleigh_fraction") val = ls.dtRayleigh;
+    else if (col == "dt_hertz_fraction") val = ls.dtHertz;
+    else if (col == "dt_thermal_fraction") val = ls.dtThermal;
     else if (col == "wall_s") val = wall;
     else if (col == "steps_per_s") val = sps;
     else if (heat_ && col == "id_" + heat_->id() + ".thermal_energy") val = hb.thermalEnergy;
@@ -544,7 +525,7 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues() const {
 
 void Simulation::writeThermo(bool force) {
   if (!force && time_ + 1e-12 * dt_ < nextLogTime_) return;
-  const auto vals = thermoValues();
+  const auto vals = thermoValues(liveSample());
   if (logInterval_ > 0)
     while (nextLogTime_ <= time_ + 1e-12 * dt_) nextLogTime_ += logInterval_;
   else

@@ -101,6 +101,13 @@ void Simulation::run() {
   summary_.meltedParticles = meltedAway_;
   summary_.wallSeconds = wall_.seconds();
   summary_.maxOverlapRatio = maxOverlapRatio_;
+  summary_.maxEnergyError = errors_.worstEnergyError;
+  summary_.maxMassError = errors_.worstMassError;
+  summary_.maxMechEnergyDrift = errors_.worstMechDrift;
+  summary_.maxMomentumDrift = errors_.worstMomentumDrift;
+  summary_.maxDtRayleighFraction = errors_.worstDtRayleigh;
+  summary_.maxDtHertzFraction = errors_.worstDtHertz;
+  summary_.maxDtThermalFraction = errors_.worstDtThermal;
   // Particle-steps per second over all simulate commands (wall-time weighted).
   double particleSteps = 0, runWall = 0;
   for (const auto& r : summary_.runs) {

@@ -1,6 +1,7 @@
 #include "sim/summary.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <numeric>
@@ -9,6 +10,7 @@ namespace meltdem {
 
 namespace {
 std::string num(double v) {
+  if (!std::isfinite(v)) return "null";  // JSON has no NaN or infinity
   char b[64];
   std::snprintf(b, sizeof b, "%.17g", v);
   return b;
@@ -25,6 +27,13 @@ std::string Summary::toJson() const {
   s += "  \"wall_s\": " + num(wallSeconds) + ",\n";
   s += "  \"particle_steps_per_s\": " + num(particleStepsPerSecond) + ",\n";
   s += "  \"max_overlap_ratio\": " + num(maxOverlapRatio) + ",\n";
+  s += "  \"max_abs_energy_error\": " + num(maxEnergyError) + ",\n";
+  s += "  \"max_abs_mass_error\": " + num(maxMassError) + ",\n";
+  s += "  \"max_abs_mech_energy_drift\": " + num(maxMechEnergyDrift) + ",\n";
+  s += "  \"max_abs_momentum_drift\": " + num(maxMomentumDrift) + ",\n";
+  s += "  \"max_dt_rayleigh_fraction\": " + num(maxDtRayleighFraction) + ",\n";
+  s += "  \"max_dt_hertz_fraction\": " + num(maxDtHertzFraction) + ",\n";
+  s += "  \"max_dt_thermal_fraction\": " + num(maxDtThermalFraction) + ",\n";
   s += "  \"checksum\": \"" + checksum + "\",\n";
   s += "  \"runs\": [";
   for (std::size_t i = 0; i < runs.size(); ++i) {

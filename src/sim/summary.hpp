@@ -28,6 +28,9 @@ struct Summary {
   double particleStepsPerSecond = 0;
   std::string checksum;
   double maxOverlapRatio = 0;
+  // Worst live error measures over the run (sim/run_errors.hpp; absolute values).
+  double maxEnergyError = 0, maxMassError = 0, maxMechEnergyDrift = 0, maxMomentumDrift = 0;
+  double maxDtRayleighFraction = 0, maxDtHertzFraction = 0, maxDtThermalFraction = 0;
   std::vector<RunRecord> runs;
   std::string toJson() const;
 };
