@@ -11,6 +11,7 @@
 #include "core/errors.hpp"
 #include "core/features.hpp"
 #include "io/checkpoint.hpp"
+#include "sim/schedule.hpp"
 #include "sim/simulation.hpp"
 
 namespace meltdem {
@@ -147,7 +148,7 @@ void Simulation::loadRestart(const std::string& path, const SourceLoc& loc) {
 
 void Simulation::periodicOutputs() {
   if (restartCfg_ && time_ + 1e-9 * dt_ >= nextRestartTime_) {
-    while (nextRestartTime_ <= time_ + 1e-9 * dt_) nextRestartTime_ += restartCfg_->everyTime;
+    nextRestartTime_ = advanceSchedule(nextRestartTime_, restartCfg_->everyTime, time_ + 1e-9 * dt_);
     std::string file = restartCfg_->filePattern;
     const auto at = file.find("%s");
     if (at != std::string::npos) file.replace(at, 2, std::to_string(step_));
@@ -161,7 +162,7 @@ void Simulation::periodicOutputs() {
   }
   if (outputCfg_ && outputCfg_->writeParticles && time_ + 1e-9 * dt_ >= nextDumpTime_) {
     const double every = outputCfg_->everyTime.value_or(logInterval_ > 0 ? logInterval_ : 1e300);
-    while (nextDumpTime_ <= time_ + 1e-9 * dt_) nextDumpTime_ += every;
+    nextDumpTime_ = advanceSchedule(nextDumpTime_, every, time_ + 1e-9 * dt_);
     std::vector<std::string> fields;
     for (const auto& f : outputCfg_->particleProperties) {
       if (!store_.registry().contains(f)) {

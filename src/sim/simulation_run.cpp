@@ -11,6 +11,7 @@
 #include "core/features.hpp"
 #include "core/interrupt.hpp"
 #include "parallel/load_balance.hpp"
+#include "sim/schedule.hpp"
 #include "sim/simulation.hpp"
 
 namespace meltdem {
@@ -58,8 +59,17 @@ void Simulation::simulate(const cmd::Simulate& c) {
   ensureDomain(c.loc);
   prepareRun(c.loc);
   std::int64_t n = 0;
-  if (c.timeSteps) n = *c.timeSteps;
-  else n = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::llround(*c.time / dt_)));
+  if (c.timeSteps) {
+    n = *c.timeSteps;
+  } else {
+    // The parser bounds time_steps; a time bounds the count only together with the step.
+    const double steps = std::round(*c.time / dt_);
+    if (!(steps <= 1e12))
+      throw InputError(c.loc, "simulate time " + fmt(*c.time) + " s needs " + fmt(steps, 3) + " steps of " + fmt(dt_) +
+                                  " s, more than the 1e12 a run can take",
+                       "shorten the time, or raise simulation_timestep within the limits printed at start");
+    n = std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
+  }
   runSteps(n);
 }
 
@@ -145,13 +155,14 @@ void Simulation::checkTimestep(const SourceLoc& loc) {
   // Smallest Rayleigh time over the particles present, and the Hertz contact time at the
   // highest speed we can foresee (twice the fastest particle, or a fall through the domain).
   double vmax = 0;
-  for (int i = 0; i < store_.nOwned(); ++i) vmax = std::max(vmax, store_.v()[i].norm());
+  for (int i = 0; i < store_.nOwned(); ++i) vmax = std::max(vmax, store_.v()[i].stableNorm());
   double gv = 0;
   MPI_Allreduce(&vmax, &gv, 1, MPI_DOUBLE, MPI_MAX, mpi_);
   double fall = 0;
-  if (gravity_.norm() > 0) {
+  const double g = gravity_.stableNorm();  // norm() overflows (and hides the fall) above 1e154
+  if (g > 0) {
     const Vec3 ext = domain_->high - domain_->low;
-    fall = std::sqrt(2 * gravity_.norm() * std::abs(ext.dot(gravity_.normalized())));
+    fall = std::sqrt(2 * g * std::abs(ext.dot(gravity_ / g)));
   }
   const double vImpact = std::max(2 * gv, fall);
   const ContactTimes times = contactTimes(vImpact, vImpact);
@@ -167,9 +178,10 @@ void Simulation::checkTimestep(const SourceLoc& loc) {
                      "use a time step below " + fmt(checkTs_.rayleighFraction * tRay) + " s (rayleigh_fraction " +
                          fmt(checkTs_.rayleighFraction) + "), or soften youngsModulus");
   if (dt_ > tHertz)
-    throw InputError(where, "simulation_timestep " + fmt(dt_) + " s exceeds the Hertz contact time " + fmt(tHertz) + " s: contacts would be missed",
+    throw InputError(where, "simulation_timestep " + fmt(dt_) + " s exceeds the Hertz contact time " + fmt(tHertz) + " s at an impact speed of " +
+                                fmt(vImpact, 3) + " m/s: contacts would be missed",
                      "use a time step below " + fmt(checkTs_.hertzFraction * tHertz) + " s (hertz_fraction " +
-                         fmt(checkTs_.hertzFraction) + "), or soften youngsModulus (the contact time grows as E^-2/5)");
+                         fmt(checkTs_.hertzFraction) + "), lower the particle velocities, or soften youngsModulus (the contact time grows as E^-2/5)");
   if (dt_ > checkTs_.rayleighFraction * tRay)
     log_.warn(where.str() + ": time step is " + fmt(dt_ / tRay, 3) + " of the Rayleigh time, above rayleigh_fraction " + fmt(checkTs_.rayleighFraction));
   if (dt_ > checkTs_.hertzFraction * tHertz)
@@ -526,10 +538,7 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues(const LiveS
 void Simulation::writeThermo(bool force) {
   if (!force && time_ + 1e-12 * dt_ < nextLogTime_) return;
   const auto vals = thermoValues(liveSample());
-  if (logInterval_ > 0)
-    while (nextLogTime_ <= time_ + 1e-12 * dt_) nextLogTime_ += logInterval_;
-  else
-    nextLogTime_ = 1e300;
+  nextLogTime_ = advanceSchedule(nextLogTime_, logInterval_, time_ + 1e-12 * dt_);
   if (rank_ == 0) {
     if (thermoCsv_) {
       std::string line;

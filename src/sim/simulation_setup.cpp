@@ -311,6 +311,27 @@ void Simulation::insert(const cmd::Insertion& c) {
   std::vector<Sphere> existing;
   for (std::size_t k = 0; k + 3 < all.size(); k += 4) existing.push_back({Vec3(all[k], all[k + 1], all[k + 2]), all[k + 3]});
 
+  // A count the region cannot hold is refused at once (the packing would try for ever).
+  {
+    double weight = 0, volume = 0;  // per unit of the fractions: number and volume
+    for (std::size_t k = 0; k < req.templates.size(); ++k) {
+      const double v = 4.0 / 3.0 * M_PI * std::pow(req.templates[k].radius, 3);
+      const double number = req.massBased ? req.fractions[k] / (req.templates[k].density * v) : req.fractions[k];
+      weight += number;
+      volume += number * v;
+    }
+    const double fill = static_cast<double>(c.targetCount) * volume / weight / req.region.volume(domain_->low, domain_->high);
+    // Random sequential addition jams near 38 % for one size; mixtures pack somewhat denser.
+    const double reachable = req.templates.size() == 1 ? 0.40 : 0.55;
+    if (std::isfinite(fill) && fill > reachable) {  // not finite: sizes the time-step checks refuse
+      std::ostringstream m;
+      m << "target_particle_count " << c.targetCount << " fills " << std::round(100 * fill) << " % of region '" << c.region
+        << "', more than random insertion can reach";
+      throw InputError(c.loc, m.str(),
+                       "random packing jams near 30-35 % solid fraction (rarely above 50 % for mixed sizes): lower "
+                       "target_particle_count, enlarge the region, or insert in several steps with simulate in between");
+    }
+  }
   const InsertOutcome out = packInsert(req, existing, walls_, domain_->low, domain_->high, periodic_);
   if (!out.complete) {
     std::ostringstream m;
