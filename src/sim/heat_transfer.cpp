@@ -375,8 +375,10 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
             moltenLocal_ += melted;
             liquidEnergyLocal_ += melted * L_[mat];
             // Cells left outside the shrunken radius hand their heat to the liquid and
-            // are overwritten by the melting temperature (the seed).
-            const int a2 = std::max(1, activeCellsOf(s, i));
+            // are overwritten by the melting temperature (the seed). A particle melted
+            // completely hands over every cell, the centre one too (it has no radius left
+            // to count it in the particle's energy).
+            const int a2 = s.mass()[i] > 0 ? std::max(1, activeCellsOf(s, i)) : 0;
             for (int k = a2; k < a; ++k) {
               liquidEnergyLocal_ += p.rho * p.c * thermal::shellCellVolume(p, k) * cells[k];
               cells[k] = Tmelt_[mat];
@@ -397,11 +399,13 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
         removedMassLocal_ += s.mass()[i];
         removedEnergyLocal_ += particleEnergy(s, i);
       }
-  // Plausibility: a temperature that is not finite, negative or absurd stops the run.
+  // Plausibility: a temperature that is not finite, negative or absurd stops the run. A
+  // particle melted away this step is exempt: its heat is booked, and the surface value
+  // extrapolated through its last cell means nothing.
   bad_ = -1;
   const double tmax = plausibleMaximum();
   for (int i = 0; i < n && bad_ < 0; ++i)
-    if (!(T[i] >= 0 && T[i] <= tmax)) bad_ = i;
+    if (!(T[i] >= 0 && T[i] <= tmax) && !(std::isfinite(T[i]) && melt_ && belowMinimum(s.radius()[i]))) bad_ = i;
 }
 
 void HeatTransfer::checkExplicitShells(const ParticleStore& s, MPI_Comm comm, double dt) const {
