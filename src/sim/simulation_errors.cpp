@@ -9,6 +9,7 @@
 
 #include "contact/timestep_limits.hpp"
 #include "core/errors.hpp"
+#include "core/features.hpp"
 #include "sim/simulation.hpp"
 
 namespace meltdem {
