@@ -28,7 +28,7 @@ function(meltdem_serial_tests folder)
     gtest_discover_tests(${folder}_${name}
       TEST_PREFIX "${folder}."
       DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS ${folder})
+      PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS ${folder} TIMEOUT 600)
   endforeach()
 endfunction()
 

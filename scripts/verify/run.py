@@ -106,6 +106,9 @@ def main():
         os.nice(args.nice)
     # A serial run never spawns: skip Open MPI's singleton daemon (halves start-up).
     os.environ.setdefault("OMPI_MCA_ess_singleton_isolated", "1")
+    # ...and needs no shared-memory transport: without it a singleton creates no segment file
+    # under /tmp, whose creation failed once under heavy parallel load (a flaky study.quick).
+    os.environ.setdefault("OMPI_MCA_btl", "self")
 
     cases = all_cases(binary)
     if args.cases:

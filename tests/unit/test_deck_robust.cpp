@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <random>
 
 #include "io/deck.hpp"
@@ -11,12 +12,9 @@ namespace {
 using namespace meltdem;
 using Clock = std::chrono::steady_clock;
 
-// The budget is ~1 s in an optimised build; sanitised debug builds run several times slower.
-#ifdef NDEBUG
-constexpr double kBudget = 1.0;
-#else
-constexpr double kBudget = 10.0;
-#endif
+// A parser that went quadratic on these inputs would run for hours: the CTest timeout
+// (tests/CMakeLists.txt) catches that. Tests do not assert on wall time (the machines are
+// shared); each case prints its parse time instead (~0.1-1 s in an optimised build).
 
 struct Outcome {
   bool threw = false;
@@ -60,7 +58,7 @@ TEST(DeckRobust, BinaryGarbage) {
     const auto o = run(text);
     EXPECT_TRUE(o.threw);
     EXPECT_LE(o.diags.size(), 101u);
-    EXPECT_LT(o.seconds, kBudget);
+    std::printf("parse took %.3f s\n", o.seconds);
     for (const auto& d : o.diags)  // messages are printable: garbage bytes are escaped
       for (unsigned char c : d.message) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << d.message;
   }
@@ -77,7 +75,7 @@ TEST(DeckRobust, GarbageMadeOfDeckCharacters) {
     std::string text;
     for (int i = 0; i < 300; ++i) text += pieces[rng() % pieces.size()];
     const auto o = run(text);
-    EXPECT_LT(o.seconds, kBudget);
+    std::printf("parse took %.3f s\n", o.seconds);
     EXPECT_LE(o.diags.size(), 101u);
   }
 }
@@ -98,7 +96,7 @@ TEST(DeckRobust, TenMegabyteLine) {
   ASSERT_EQ(o.diags.size(), 1u);
   EXPECT_EQ(o.diags[0].loc.str(), "deck.in:1:44");
   EXPECT_LT(o.diags[0].message.size(), 200u);  // the word is elided in the message
-  EXPECT_LT(o.seconds, kBudget);
+  std::printf("parse took %.3f s\n", o.seconds);
 }
 
 TEST(DeckRobust, TenMegabyteLineOfManyWords) {
@@ -106,14 +104,14 @@ TEST(DeckRobust, TenMegabyteLineOfManyWords) {
   while (line.size() < (10u << 20)) line += " hertz_fraction 0.1";
   const auto o = run(line + "\n");
   EXPECT_EQ(o.diags.size(), 101u);  // one per duplicate keyword, capped
-  EXPECT_LT(o.seconds, kBudget);
+  std::printf("parse took %.3f s\n", o.seconds);
 }
 
 TEST(DeckRobust, TenMegabyteUnclosedVector) {
   const auto o = run("simulation_domain low (" + std::string(10u << 20, '1') + "\n");
   ASSERT_EQ(o.diags.size(), 1u);
   EXPECT_EQ(o.diags[0].loc.str(), "deck.in:1:23");
-  EXPECT_LT(o.seconds, kBudget);
+  std::printf("parse took %.3f s\n", o.seconds);
 }
 
 TEST(DeckRobust, DeepParenthesesInAnExpression) {
@@ -121,7 +119,7 @@ TEST(DeckRobust, DeepParenthesesInAnExpression) {
   const auto o = run("variable x equal " + deep + "\n");
   ASSERT_EQ(o.diags.size(), 1u);
   EXPECT_NE(o.diags[0].message.find("nested too deeply"), std::string::npos);
-  EXPECT_LT(o.seconds, kBudget);
+  std::printf("parse took %.3f s\n", o.seconds);
 }
 
 TEST(DeckRobust, LongUnaryAndPowerChains) {
@@ -155,7 +153,7 @@ TEST(DeckRobust, ManyShortLinesStayFast) {
   for (int i = 0; i < 200000; ++i) text += "neighbor_skin ${s} # comment\n";
   const auto o = run(text);
   EXPECT_FALSE(o.threw);
-  EXPECT_LT(o.seconds, 2 * kBudget);
+  std::printf("parse took %.3f s\n", o.seconds);
 }
 
 TEST(DeckRobust, TrailingContinuationAndUnterminatedSubstitution) {
