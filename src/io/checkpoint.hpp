@@ -12,6 +12,8 @@
 //   /contacts/id_i, id_j      int64 [M]; /contacts/history float64 [M x 3]
 //   /state/<name>             float64 scalars and arrays (step, time, books, fluid cells, ...)
 //   /state/int/<name>         int64 scalars and arrays (step, rng state, insertion progress)
+//   /fluid/<name>             float64 arrays of the builtin fluid's cells (liquid mass,
+//                             temperature, solidified mass per cell; grid), when there are any
 //   /deck                     the resolved deck text (string)
 //   attributes on /: format_version (int), meltdem_version, git_commit, units ("SI"),
 //   ranks (int), created (ISO 8601 UTC), particles (int64)
@@ -40,6 +42,7 @@ struct ContactRecord {
 struct CheckpointState {
   std::map<std::string, std::vector<double>> reals;        // /state/<name>
   std::map<std::string, std::vector<std::int64_t>> ints;   // /state/int/<name>
+  std::map<std::string, std::vector<double>> fluid;        // /fluid/<name>
   std::string deck;                                        // resolved deck text
 };
 
@@ -72,6 +75,7 @@ struct CheckpointInfo {
   std::vector<std::string> fields;  // "name (width, dtype)"
   std::map<std::string, std::vector<double>> reals;
   std::map<std::string, std::vector<std::int64_t>> ints;
+  std::map<std::string, std::vector<double>> fluid;
   std::string deck;
 };
 CheckpointInfo inspectCheckpoint(const std::string& path);  // serial; throws InputError

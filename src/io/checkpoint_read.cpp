@@ -65,6 +65,8 @@ CheckpointRead readCheckpoint(MPI_Comm comm, const std::string& path, ParticleSt
       for (const auto& [k, v] : i.reals) meta.put(k), meta.put(v);
       meta.put(static_cast<std::int64_t>(i.ints.size()));
       for (const auto& [k, v] : i.ints) meta.put(k), meta.put(v);
+      meta.put(static_cast<std::int64_t>(i.fluid.size()));
+      for (const auto& [k, v] : i.fluid) meta.put(k), meta.put(v);
       meta.put(i.deck);
     } catch (const InputError& e) {
       msg = e.diagnostics().front().message;
@@ -89,6 +91,10 @@ CheckpointRead readCheckpoint(MPI_Comm comm, const std::string& path, ParticleSt
   for (std::int64_t n = meta.getI(); n > 0; --n) {
     std::string k = meta.getS();
     out.state.ints[k] = meta.getV<std::int64_t>();
+  }
+  for (std::int64_t n = meta.getI(); n > 0; --n) {
+    std::string k = meta.getS();
+    out.state.fluid[k] = meta.getV<double>();
   }
   out.state.deck = meta.getS();
 

@@ -156,6 +156,15 @@ class Scanner {
       const auto sh = expect(d, "/state/int/" + name, h5::Elem::I64);
       info.ints[name] = readAll<std::int64_t>(d, h5::Elem::I64, points(sh));
     }
+    // The builtin fluid's cells: only in runs that have them.
+    if (H5Lexists(file, "fluid", H5P_DEFAULT) > 0) {
+      h5::Id gf = child(file, "", "fluid", H5I_GROUP);
+      for (const std::string& name : h5::linkNames(gf)) {
+        h5::Id d = child(gf, "/fluid", name, H5I_DATASET);
+        const auto sh = expect(d, "/fluid/" + name, h5::Elem::F64);
+        info.fluid[name] = readAll<double>(d, h5::Elem::F64, points(sh));
+      }
+    }
     h5::Id deck = child(file, "", "deck", H5I_DATASET);
     info.deck = h5::readStringDataset(deck);
   }

@@ -33,6 +33,8 @@ CheckpointState broadcastState(MPI_Comm comm, const CheckpointState& in) {
     for (const auto& [k, v] : in.reals) b.put(k), b.put(v);
     b.put(static_cast<std::int64_t>(in.ints.size()));
     for (const auto& [k, v] : in.ints) b.put(k), b.put(v);
+    b.put(static_cast<std::int64_t>(in.fluid.size()));
+    for (const auto& [k, v] : in.fluid) b.put(k), b.put(v);
     b.put(in.deck);
   }
   h5::bcast(comm, b.raw());
@@ -45,6 +47,10 @@ CheckpointState broadcastState(MPI_Comm comm, const CheckpointState& in) {
     std::string k = b.getS();
     out.ints[k] = b.getV<std::int64_t>();
   }
+  for (std::int64_t n = b.getI(); n > 0; --n) {
+    std::string k = b.getS();
+    out.fluid[k] = b.getV<double>();
+  }
   out.deck = b.getS();
   return out;
 }
@@ -56,6 +62,8 @@ std::string badStateName(const CheckpointState& s) {
   for (const auto& kv : s.reals)
     if (bad(kv.first) || kv.first == "int") return kv.first;
   for (const auto& kv : s.ints)
+    if (bad(kv.first)) return kv.first;
+  for (const auto& kv : s.fluid)
     if (bad(kv.first)) return kv.first;
   return {};
 }
@@ -111,6 +119,7 @@ void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleS
                    40.0 * static_cast<double>(mAll) + static_cast<double>(state.deck.size());
     for (const auto& kv : state.reals) bytes += 8.0 * static_cast<double>(kv.second.size());
     for (const auto& kv : state.ints) bytes += 8.0 * static_cast<double>(kv.second.size());
+    for (const auto& kv : state.fluid) bytes += 8.0 * static_cast<double>(kv.second.size());
     spaceErr = spaceProblem(tmp, bytes);
   }
   if (auto e = h5::agree(comm, spaceErr.empty(), spaceErr); !e.empty()) throw failure(e);
@@ -183,6 +192,13 @@ void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleS
     for (const auto& [k, v] : state.ints) {
       const auto n = static_cast<std::int64_t>(v.size());
       add(gi, k, h5::Elem::I64, n, 0, 0, 0, mine * n, v.data());
+    }
+    if (!state.fluid.empty()) {
+      h5::Id gf = group("fluid");
+      for (const auto& [k, v] : state.fluid) {
+        const auto n = static_cast<std::int64_t>(v.size());
+        add(gf, k, h5::Elem::F64, n, 0, 0, 0, mine * n, v.data());
+      }
     }
     deck = h5::createStringDataset(file, "deck", state.deck.size());
   });

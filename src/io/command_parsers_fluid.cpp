@@ -1,5 +1,16 @@
 // set particle_property, enable_cfd_coupling, and the whole-deck rules of the thermal
 // commands (finishDeck).
+//
+// enable_cfd_coupling [model builtin] fluid_temperature TF (heat_transfer_coefficient H |
+//   ranz_marshall fluid_conductivity KF fluid_viscosity MU fluid_density RHOF
+//   fluid_heat_capacity CF fluid_velocity (..)) [cell_size DX] [initial_liquid_mass M]
+//   [cell_heat_capacity C | fluid_heat_capacity C]
+// `fluid_heat_capacity` has two meanings, settled by ranz_marshall (keywords come in any
+// order, so position cannot decide): with ranz_marshall it is the fluid's specific heat
+// CF (J/(kg K)) of the Prandtl number; without, it is the per-cell total heat
+// capacity (J/K, the fluid temperature then evolves), the same as `cell_heat_capacity`.
+// With ranz_marshall the per-cell capacity is spelled `cell_heat_capacity`; without it,
+// giving both spellings is an error (they would set one value twice).
 #include "io/command_parsers.hpp"
 #include "io/command_parsers_common.hpp"
 #include "io/suggest.hpp"
@@ -72,6 +83,8 @@ void parseSet(ParseContext& c, const CommandLine& cl) {
 void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
   static const char* const kRanz[] = {"fluid_conductivity", "fluid_viscosity", "fluid_density",
                                       "fluid_heat_capacity", "fluid_velocity"};
+  // Without ranz_marshall, fluid_heat_capacity is the per-cell capacity (header comment).
+  static const char* const kRanzOnly[] = {"fluid_conductivity", "fluid_viscosity", "fluid_density", "fluid_velocity"};
   Args a(c, cl, 0,
          {{"model", 1, "builtin"},
           {"fluid_temperature", 1, "a temperature > 0 (K)"},
@@ -80,7 +93,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
           {"fluid_conductivity", 1, "a number > 0 (W/(m K))"},
           {"fluid_viscosity", 1, "a number > 0 (Pa s)"},
           {"fluid_density", 1, "a number > 0 (kg/m^3)"},
-          {"fluid_heat_capacity", 1, "a number > 0 (J/(kg K))"},
+          {"fluid_heat_capacity", 1, "a number > 0 (J/(kg K) with ranz_marshall, else J/K per cell)"},
           {"fluid_velocity", 1, "(vx,vy,vz)"},
           {"cell_size", 1, "a length > 0"},
           {"initial_liquid_mass", 1, "a mass >= 0 (kg per cell)"},
@@ -115,7 +128,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
     if (auto v = a.number("fluid_heat_capacity", positive())) f.fluidHeatCapacity = *v;
     if (auto v = a.vec3("fluid_velocity")) f.fluidVelocity = *v;
   } else if (!a.mistyped("ranz_marshall")) {
-    for (const char* k : kRanz)
+    for (const char* k : kRanzOnly)
       a.notApplicable(k, "enable_cfd_coupling without 'ranz_marshall'",
                       "the fluid properties are the inputs of 'ranz_marshall'; with "
                       "'heat_transfer_coefficient' h is constant");
@@ -123,6 +136,18 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
   f.cellSize = a.number("cell_size", positive());
   if (auto v = a.number("initial_liquid_mass", nonNegative())) f.initialLiquidMass = *v;
   f.cellHeatCapacity = a.number("cell_heat_capacity", positive());
+  if (!ranz && !a.mistyped("ranz_marshall") && a.has("fluid_heat_capacity")) {
+    const Token* fhc = a.keyToken("fluid_heat_capacity");
+    if (const Token* chc = a.keyToken("cell_heat_capacity")) {
+      c.error(a.at(fhc->off > chc->off ? *fhc : *chc),
+              "'fluid_heat_capacity' and 'cell_heat_capacity' both set the heat capacity per fluid cell "
+              "(without ranz_marshall)",
+              "keep one of them (J/K per cell); with ranz_marshall, fluid_heat_capacity is the fluid's "
+              "specific heat (J/(kg K)) instead");
+    } else {
+      f.cellHeatCapacity = a.number("fluid_heat_capacity", positive());
+    }
+  }
   if (!c.cfd) c.cfd = f.loc;
   c.out.emplace_back(std::move(f));
 }

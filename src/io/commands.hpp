@@ -234,6 +234,8 @@ struct SetParticleProperty {
 //   [heat_transfer_coefficient H | ranz_marshall fluid_conductivity KF fluid_viscosity MU
 //    fluid_density RHOF fluid_heat_capacity CF fluid_velocity (..)] [cell_size DX]
 //   [initial_liquid_mass M_PER_CELL] [cell_heat_capacity C_PER_CELL]
+// Without ranz_marshall, `fluid_heat_capacity C_PER_CELL` (the spelling) also sets
+// cellHeatCapacity; with it, fluid_heat_capacity is the specific heat CF (parser header).
 enum class HeatTransferCoefficientModel { Constant, RanzMarshall };
 struct EnableCfdCoupling {
   SourceLoc loc;

@@ -71,14 +71,15 @@ double HeatTransfer::capacity(const ParticleStore& s, int i) const {
 
 thermal::ShellParams HeatTransfer::shellParams(const ParticleStore& s, int i) const {
   const auto m = static_cast<std::size_t>(s.material()[i]);
-  // The shell grid lives on the initial radius (the seed); it shrinks only with melting.
-  const double R0 = fR0_ >= 0 ? s.col<double>(fR0_)[i] : s.radius()[i];
+  // The shell grid lives on the initial radius (the seed), enlarged only when
+  // solidification grows the particle beyond it (gridRadius).
+  const double R0 = gridRadius(s, i);
   return {cfg_.numberOfShells, R0, k_[m], rho_[m], c_[m]};
 }
 
 int HeatTransfer::activeCellsOf(const ParticleStore& s, int i) const {
   if (!melt_) return cfg_.numberOfShells;
-  return melting::activeCells(s.radius()[i], s.col<double>(fR0_)[i], cfg_.numberOfShells);
+  return melting::activeCells(s.radius()[i], gridRadius(s, i), cfg_.numberOfShells);
 }
 
 void HeatTransfer::enableMelting(const cmd::EnableParticleMelting& cfg, const std::vector<cmd::MaterialProperties>& materials,
@@ -96,8 +97,12 @@ void HeatTransfer::enableMelting(const cmd::EnableParticleMelting& cfg, const st
   // Radii and masses change every step: contacts on other ranks must see them.
   s.addField({"radius", FieldType::Double, 1, kForward});
   s.addField({"mass", FieldType::Double, 1, kForward});
+  // Solidification may grow a shell particle past its initial radius: its grid follows.
+  if (shell() && cfg.enableLiquidSolidification)
+    fRg_ = s.addField({"shell_grid_radius", FieldType::Double, 1, kMigrate | kCheckpoint});
   for (int i = 0; i < s.nOwned(); ++i) {
     s.col<double>(fR0_)[i] = s.radius()[i];
+    if (fRg_ >= 0) s.col<double>(fRg_)[i] = s.radius()[i];
     massRefLocal_ += s.mass()[i];
   }
 }
@@ -141,6 +146,7 @@ void HeatTransfer::initParticle(ParticleStore& s, int i) {
   s.col<double>(fT_)[i] = cfg_.initialParticleTemperature;
   if (melt_) {
     s.col<double>(fR0_)[i] = s.radius()[i];
+    if (fRg_ >= 0) s.col<double>(fRg_)[i] = s.radius()[i];
     massRefLocal_ += s.mass()[i];
   }
   if (shell())
@@ -322,8 +328,8 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
   const double h = dt / nsub;
   const std::vector<FieldId> tField{fT_};
   double* T = s.col<double>(fT_);
-  const double Tf = fluid_ ? fluid_->fluidTemperature : 0.0;
-  if (shell()) work_.resize(static_cast<std::size_t>(3 * cfg_.numberOfShells));
+  if (cells_) beginFluidStep(s);
+  if (shell()) work_.resize(static_cast<std::size_t>(3 * cfg_.numberOfShells + 2));
   for (int sub = 0; sub < nsub; ++sub) {
     if (sub > 0) comm.updateGhosts(s, tField);
     heatRates(s, list);
@@ -332,6 +338,7 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
       if (s.mass()[i] <= 0) continue;  // melted away in an earlier sub-step; removed below
       const double q = q_[static_cast<std::size_t>(i)];
       const double hA = convectionHA(s, i);
+      const double Tf = fluidTemperatureAt(i);
       double conv = 0;
       if (!shell()) {
         const thermal::UniformStep u = thermal::uniformStep(capacity(s, i), T[i], q, hA, Tf, h);
@@ -373,6 +380,7 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
             s.mass()[i] -= melted;
             s.radius()[i] = melting::radiusFromMass(s.mass()[i], p.rho);
             moltenLocal_ += melted;
+            liquidIn(i, melted);
             liquidEnergyLocal_ += melted * L_[mat];
             // Cells left outside the shrunken radius hand their heat to the liquid and
             // are overwritten by the melting temperature (the seed). A particle melted
@@ -387,9 +395,13 @@ void HeatTransfer::integrate(ParticleStore& s, Comm& comm, const NeighborList& l
         }
         T[i] = thermal::shellSurfaceTemperature(p, cells, std::max(1, activeCellsOf(s, i)), qSolve, hASolve, Tf);
       }
-      heatInLocal_ += h * ext_[static_cast<std::size_t>(i)] + conv;
+      heatInLocal_ += h * ext_[static_cast<std::size_t>(i)];
+      bookConvection(i, conv);
     }
   }
+  // Solidification from the cells and the exact exchange of this step's cell contributions.
+  if (cells_) endFluidStep(s, comm);
+  T = s.col<double>(fT_);
   // Remnants below the threshold leave the run with their mass and heat booked.
   doomed_.clear();
   if (melt_)
@@ -437,6 +449,7 @@ void HeatTransfer::meltUniform(ParticleStore& s, int i) {
   s.mass()[i] -= u.melted;
   s.radius()[i] = melting::radiusFromMass(s.mass()[i], rho_[mat]);
   moltenLocal_ += u.melted;
+  liquidIn(i, u.melted);
   liquidEnergyLocal_ += u.liquidHeat;
 }
 
@@ -480,7 +493,10 @@ HeatBooks HeatTransfer::books(MPI_Comm comm, const ParticleStore& s) const {
     b.massReference = meltG[3];
     b.liquidEnergy = meltG[4];
     b.removedEnergy = meltG[5];
+    b.liquidMass = cells_ ? fluid::totalLiquid(*cells_) : b.moltenMass;
+    b.solidifiedMass = cells_ ? fluid::totalSolidified(*cells_) : 0.0;
   }
+  if (cells_) b.fluidHeat = fluid::fluidHeat(*cells_);
   return b;
 }
 

@@ -17,10 +17,17 @@
 //   reference       = thermal energy when heat was enabled + energy of particles added
 //                     later + changes imposed by `set temperature` - energy of particles lost
 //   energy_error    = (thermal energy - reference - heat_in) / reference
+// With melting: + liquid energy (c Tmelt + L per kg of liquid) + energy of removed remnants
+// on the left. With the builtin fluid's cells (heat_transfer_liquid.cpp): when the fluid
+// temperature evolves, the cells' heat (heat capacity x T) joins the left side and
+// convection is an exchange with the cells, not heat_in; the initial liquid and fluid heat
+// join the reference.
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "fluid/fluid_cells.hpp"
 #include "io/commands.hpp"
 #include "neighbor/neighbor_list.hpp"
 #include "parallel/comm.hpp"
@@ -36,11 +43,14 @@ struct HeatBooks {
   // Melting (zero without it): masses in kg, energies in J.
   double particleMass = 0, moltenMass = 0, removedMass = 0, massReference = 0;
   double liquidEnergy = 0, removedEnergy = 0;
+  // Liquid in the fluid cells (the molten mass when there are none), solidified mass, heat
+  // held by an evolving fluid (J, 0 when held).
+  double liquidMass = 0, solidifiedMass = 0, fluidHeat = 0;
   double energyError() const {
-    return reference != 0 ? (thermalEnergy + liquidEnergy + removedEnergy - reference - heatIn) / reference : 0;
+    return reference != 0 ? (thermalEnergy + liquidEnergy + removedEnergy + fluidHeat - reference - heatIn) / reference : 0;
   }
   double massError() const {
-    return massReference != 0 ? (particleMass + moltenMass + removedMass - massReference) / massReference : 0;
+    return massReference != 0 ? (particleMass + liquidMass + removedMass - massReference) / massReference : 0;
   }
 };
 
@@ -70,6 +80,20 @@ class HeatTransfer {
   // A particle created smaller than the deletion threshold is an input error (collective).
   void checkMinimumSize(const ParticleStore& store, MPI_Comm comm) const;
   void disableParticleConduction() { particleConduction_ = false; }
+
+  // The builtin fluid's cells (enable_cfd_coupling), built at the first run: cell_size or 4
+  // largest particle diameters over [lo, hi]; the initial liquid and fluid heat are booked
+  // on the root rank (collective). A restart's cells come through setCells instead.
+  void prepareFluid(const ParticleStore& store, MPI_Comm comm, const Vec3& lo, const Vec3& hi,
+                    const std::array<bool, 3>& periodic);
+  const fluid::FluidCells* cells() const { return cells_ ? &*cells_ : nullptr; }
+  void setCells(fluid::FluidCells c) {
+    cells_ = std::move(c);
+    liquidBooked_ = true;  // the restored books hold the initial liquid already
+  }
+  bool solidification() const { return melt_ && melt_->enableLiquidSolidification; }
+  // Largest radius increase (m) of an owned particle in the last step (solidification).
+  double maxGrowth() const { return maxGrowth_; }
 
   // A new owned particle i starts at the initial temperature (booked into the reference).
   void initParticle(ParticleStore& store, int i);
@@ -129,6 +153,28 @@ class HeatTransfer {
 
   bool belowMinimum(double r) const;
   void meltUniform(ParticleStore& s, int i);
+  // Liquid cells (heat_transfer_liquid.cpp).
+  double gridRadius(const ParticleStore& s, int i) const;  // the shell grid's radius
+  void bookInitialLiquid(MPI_Comm comm);
+  void beginFluidStep(const ParticleStore& s);
+  double fluidTemperatureAt(int i) const;
+  // Convection of owned particle i over a (sub-)step: heat_in, or an exchange with its cell.
+  void bookConvection(int i, double joules);
+  void liquidIn(int i, double kg) {
+    if (cells_) deltas_.addMass(cellOf_[static_cast<std::size_t>(i)], kg);
+  }
+  void endFluidStep(ParticleStore& s, Comm& comm);
+  // g kg solidify on owned particle i; returns the energy it gained (J, from the liquid).
+  double growUniform(ParticleStore& s, int i, double g);
+  double growShell(ParticleStore& s, int i, double g);
+  std::optional<fluid::FluidCells> cells_;
+  fluid::CellDeltas deltas_;
+  std::vector<int> cellOf_;        // per owned particle, this step
+  std::vector<double> convStep_;   // per owned particle: J from the fluid this step
+  std::vector<double> demand_;     // per owned particle: kg asked for solidification
+  bool liquidBooked_ = false;
+  double maxGrowth_ = 0;
+  FieldId fRg_ = -1;               // shell grid radius (solidification with shells)
   cmd::EnableHeatTransfer cfg_;
   std::optional<cmd::EnableParticleMelting> melt_;
   std::vector<double> L_, Tmelt_;  // per material (melting)

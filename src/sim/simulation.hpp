@@ -193,6 +193,7 @@ class Simulation {
   std::int64_t meltedAway_ = 0;
   std::int64_t rebuilds_ = 0;
   double maxOverlapRatio_ = 0;
+  double radiusGrowth_ = 0;  // sum of the steps' largest radius growth since the last scheduled rebuild
   bool overlapWarned_ = false;
   ErrorTracker errors_;
   WallTimer wall_;

@@ -25,6 +25,28 @@ std::int64_t integer(const io::CheckpointState& s, const std::string& k, std::in
   const auto it = s.ints.find(k);
   return it == s.ints.end() || it->second.empty() ? fallback : it->second[0];
 }
+// The builtin fluid's cells as written by writeRestart (shapes checked: a foreign or damaged
+// /fluid group is an input error, not a crash).
+fluid::FluidCells fluidCellsOf(const io::CheckpointState& s, const SourceLoc& loc, const std::array<bool, 3>& periodic) {
+  const std::vector<double>& g = s.fluid.at("grid");
+  if (g.size() != 8) throw InputError(loc, "checkpoint /fluid/grid has " + std::to_string(g.size()) + " values, expected 8");
+  fluid::FluidGrid grid;
+  grid.lo = Vec3(g[0], g[1], g[2]);
+  grid.dx = g[3];
+  for (int a = 0; a < 3; ++a) grid.n[static_cast<std::size_t>(a)] = static_cast<int>(g[static_cast<std::size_t>(4 + a)]);
+  grid.periodic = periodic;
+  fluid::FluidCells c = fluid::makeCells(grid, 0, 0, g[7]);
+  for (const char* k : {"liquid_mass", "temperature", "solidified_mass"}) {
+    const auto it = s.fluid.find(k);
+    if (it == s.fluid.end() || it->second.size() != c.liquid.size())
+      throw InputError(loc, std::string("checkpoint /fluid/") + k + " is missing or does not match the grid of " +
+                                std::to_string(c.liquid.size()) + " cells");
+  }
+  c.liquid = s.fluid.at("liquid_mass");
+  c.temperature = s.fluid.at("temperature");
+  c.solidified = s.fluid.at("solidified_mass");
+  return c;
+}
 }  // namespace
 
 bool Simulation::isSetupCommand(const cmd::Command& c) {
@@ -66,6 +88,7 @@ void Simulation::writeRestart(const std::string& path) {
   st.reals["max_overlap_ratio"] = {std::max(maxOverlapRatio_, gov)};
   st.reals["error_books"] = errors_.pack();
   st.reals["skin"] = {skinUsed_};
+  st.reals["radius_growth"] = {radiusGrowth_};
   if constexpr (kThermal) if (heat_) {
     const HeatBooks b = heat_->books(mpi_, store_);
     st.reals["heat_in"] = {b.heatIn};
@@ -76,6 +99,14 @@ void Simulation::writeRestart(const std::string& path) {
       st.reals["removed_energy"] = {b.removedEnergy};
       st.reals["liquid_energy"] = {b.liquidEnergy};
       st.reals["mass_reference"] = {b.massReference};
+    }
+    if (const fluid::FluidCells* c = heat_->cells()) {
+      const fluid::FluidGrid& g = c->grid;
+      st.fluid["grid"] = {g.lo.x(), g.lo.y(), g.lo.z(), g.dx, static_cast<double>(g.n[0]), static_cast<double>(g.n[1]),
+                          static_cast<double>(g.n[2]), c->heatCapacity};
+      st.fluid["liquid_mass"] = c->liquid;
+      st.fluid["temperature"] = c->temperature;
+      st.fluid["solidified_mass"] = c->solidified;
     }
   }
   // Cut planes: a resume on the same rank count continues with the balanced decomposition.
@@ -123,12 +154,14 @@ void Simulation::loadRestart(const std::string& path, const SourceLoc& loc) {
   maxOverlapRatio_ = scalar(st, "max_overlap_ratio");
   if (const auto it = st.reals.find("error_books"); it != st.reals.end()) errors_.unpack(it->second);
   skinUsed_ = scalar(st, "skin", 0.0);
+  radiusGrowth_ = scalar(st, "radius_growth", 0.0);
   if (heat_) {
     const double own = rank_ == 0 ? 1.0 : 0.0;  // the totals go to rank 0
     heat_->setBooks(own * scalar(st, "heat_in"), own * scalar(st, "heat_reference"));
     if (heat_->melting())
       heat_->setMeltBooks(own * scalar(st, "molten_mass"), own * scalar(st, "removed_mass"), own * scalar(st, "removed_energy"),
                           own * scalar(st, "liquid_energy"), own * scalar(st, "mass_reference"));
+    if (auto g = st.fluid.find("grid"); g != st.fluid.end()) heat_->setCells(fluidCellsOf(st, loc, periodic_));
   }
   Decomposition& d = comm_->decomposition();
   bool sameGrid = r.writtenOnRanks == nranks_;

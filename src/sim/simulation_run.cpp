@@ -112,6 +112,7 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   if constexpr (kThermal) {
     if (heat_) heat_->checkExplicitShells(store_, mpi_, dt_);
     if (heat_) heat_->checkMinimumSize(store_, mpi_);
+    if (heat_) heat_->prepareFluid(store_, mpi_, domain_->low, domain_->high, periodic_);
   }
   if (!started_) {
     checkTimestep(loc);
@@ -266,6 +267,7 @@ void Simulation::rebuild(bool scheduled) {
   if (scheduled) {
     Vec3* xref = store_.col<Vec3>(fXRef_);
     for (int i = 0; i < store_.nOwned(); ++i) xref[i] = store_.x()[i];
+    radiusGrowth_ = 0;
   }
   ++rebuilds_;
 }
@@ -397,11 +399,14 @@ void Simulation::runSteps(std::int64_t nSteps) {
       if (!(d2 <= 1e300)) bad = i;
       maxDisp2 = std::max(maxDisp2, d2);
     }
-    // The overlap of the last force evaluation rides on this reduction (no extra collective).
-    double local[4] = {maxDisp2, bad >= 0 ? 1.0 : 0.0, interruptRequested() ? 1.0 : 0.0, contacts_->stats().maxOverlapRatio},
-           global[4];
-    MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_MAX, mpi_);
+    // The overlap of the last force evaluation rides on this reduction (no extra collective);
+    // so does solidification's radius growth, which eats into the skin like displacement.
+    double local[5] = {maxDisp2, bad >= 0 ? 1.0 : 0.0, interruptRequested() ? 1.0 : 0.0, contacts_->stats().maxOverlapRatio,
+                       kThermal && heat_ ? heat_->maxGrowth() : 0.0},
+           global[5];
+    MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_MAX, mpi_);
     checkOverlap(global[3], step_);
+    radiusGrowth_ += global[4];
     ++step_;
     time_ += dt_;
     if (global[1] > 0) {
@@ -429,7 +434,7 @@ void Simulation::runSteps(std::int64_t nSteps) {
       }
       if (listValid_) failEverywhere(who >= 0, msg);
     }
-    if (std::sqrt(global[0]) > 0.5 * skinUsed_) rebuild(true);
+    if (std::sqrt(global[0]) + radiusGrowth_ > 0.5 * skinUsed_) rebuild(true);
     else comm_->updateGhosts(store_, forward);
     computeForces();
     if constexpr (kThermal) if (heat_) {
@@ -527,8 +532,8 @@ std::vector<std::pair<std::string, double>> Simulation::thermoValues(const LiveS
     else if (heat_ && col == "id_" + heat_->id() + ".energy_error") val = hb.energyError();
     else if (heat_ && col == "id_" + heat_->id() + ".molten_mass") val = hb.moltenMass;
     else if (heat_ && col == "id_" + heat_->id() + ".removed_mass") val = hb.removedMass;
-    else if (heat_ && col == "id_" + heat_->id() + ".liquid_mass") val = hb.moltenMass;  // no solidification yet
-    else if (heat_ && col == "id_" + heat_->id() + ".solidified_mass") val = 0;
+    else if (heat_ && col == "id_" + heat_->id() + ".liquid_mass") val = hb.liquidMass;
+    else if (heat_ && col == "id_" + heat_->id() + ".solidified_mass") val = hb.solidifiedMass;
     else if (heat_ && col == "id_" + heat_->id() + ".mass_error") val = hb.massError();
     out.emplace_back(col, val);
   }

@@ -160,8 +160,6 @@ void Simulation::apply(const cmd::Command& command) {
           [&](const cmd::EnableHeatTransfer& c) { enableHeat(c); },
           [&](const cmd::EnableParticleMelting& c) {
             if (!heat_) throw InputError(c.loc, "enable_particle_melting needs enable_heat_transfer before it");
-            if (c.enableLiquidSolidification)
-              notYet(c.loc, "enable_liquid_solidification yes", "the liquid cells of the builtin fluid (issue 5, second part)");
             invalidateList();
             forcesValid_ = false;
             if constexpr (kThermal) heat_->enableMelting(c, materialProps_, store_);

@@ -1,0 +1,198 @@
+// Liquid cells and solidification (seed: enable_liquid_solidification) against numbers from
+// outside the code:
+//  - uniform model, a particle below Tmelt in a hotter held fluid with constant h: the mass
+//    grown in one step is alpha q dt / L with q the backward-Euler convective rate computed
+//    here by hand, and the temperature is the mixing value with the latent heat released;
+//  - shell model, a cold steel sphere in liquid steel 100 K above Tmelt (scrap in hot
+//    metal, Penz et al. 2019): a frozen shell first grows past the initial radius, then
+//    remelts and the sphere melts away; mass and energy books close (1e-12, 1e-10) at two
+//    time steps; with a tiny initial_liquid_mass the growth is capped at exactly the liquid
+//    of the cell;
+//  - extremes: a particle that would melt more than its mass in one step leaves cleanly with
+//    its energy booked; minimum_volume above a particle's volume at insertion is refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/timer.hpp"
+#include "support/deck_runner.hpp"
+
+using namespace meltdem;
+
+namespace {
+struct Ball {
+  double rho, k, c, L, Tm, R, T0;
+};
+
+std::string deck(const Ball& b, const std::string& heat, const std::string& melt, const std::string& fluid,
+                 const std::string& extra, double dt, const std::string& run, double half = 0.05) {
+  char buf[4096];
+  std::snprintf(buf, sizeof buf,
+                "simulation_domain low (-%g,-%g,-%g) high (%g,%g,%g)\n"
+                "materials {m}\n"
+                "material_properties m density %g youngsModulus 1e7 poissonsRatio 0.3 coefficientRestitution 0.5 "
+                "coefficientFriction 0.5 thermalConductivity %g thermalCapacity %g latentHeat %g Tmelt %g\n"
+                "enable_heat_transfer initial_particle_temperature %g id heat %s\n"
+                "enable_particle_melting %s\n"
+                "enable_cfd_coupling model builtin %s\n"
+                "particle_template id s material m radius %g\n"
+                "create_particle template s position (0,0,0) fixed yes\n"
+                "%s"
+                "simulation_timestep %g\n"
+                "%s",
+                half, half, half, half, half, half, b.rho, b.k, b.c, b.L, b.Tm, b.T0, heat.c_str(), melt.c_str(),
+                fluid.c_str(), b.R, extra.c_str(), dt, run.c_str());
+  return buf;
+}
+
+double temperatureOf(const Simulation& s) {
+  const auto& p = s.particles();
+  return p.col<double>(p.registry().find("temperature"))[0];
+}
+}  // namespace
+
+TEST(Solidification, UniformGrowthOverOneStepIsAlphaQDtOverL) {
+  const WallTimer t;
+  const Ball b{917, 2.2, 2100, 334e3, 273.15, 0.005, 200};
+  const double h = 500, Tf = 280, alpha = 0.5, dt = 1e-3;
+  const std::string fluid = "fluid_temperature 280 heat_transfer_coefficient 500 initial_liquid_mass 1";
+  auto sim = testsupport::runDeck(deck(b, "", "minimum_radius 1e-5 enable_liquid_solidification yes attenuate_solidification 0.5",
+                                       fluid, "", dt, "simulate time_steps 1\n"));
+  // By hand: C dT/dt = hA (Tf - T) backward Euler, q = hA (Tf - T1), g = alpha q dt / L.
+  const double m0 = b.rho * 4.0 / 3.0 * M_PI * b.R * b.R * b.R, C = m0 * b.c, hA = h * 4 * M_PI * b.R * b.R;
+  const double T1 = (C * b.T0 + dt * hA * Tf) / (C + dt * hA);
+  const double q = hA * (Tf - T1), g = alpha * q * dt / b.L;
+  const double T2 = (m0 * b.c * T1 + g * (b.c * b.Tm + b.L)) / ((m0 + g) * b.c);
+  const double grown = sim->particles().mass()[0] - m0;
+  const HeatBooks hb = sim->heatBooks();
+  const double errG = std::abs(grown / g - 1), errT = std::abs(temperatureOf(*sim) - T2) / (T2 - b.T0);
+  std::printf("uniform growth: %.6e kg in one step, alpha q dt / L = %.6e kg (err %.1e), T %.9f K vs %.9f (err %.1e of the rise), "
+              "solidified column %.6e, mass error %.1e, energy error %.1e, wall %.3f s\n",
+              grown, g, errG, temperatureOf(*sim), T2, errT, hb.solidifiedMass, hb.massError(), hb.energyError(), t.seconds());
+  // The mass difference m1 - m0 loses ~ m0/g ~ 1e4 ulps of m0's rounding: 1e-9 of g.
+  EXPECT_LT(errG, 1e-9);
+  EXPECT_LT(errT, 1e-9);
+  EXPECT_NEAR(hb.solidifiedMass / g, 1.0, 1e-12);
+  EXPECT_LT(std::abs(hb.massError()), 1e-12);
+  EXPECT_LT(std::abs(hb.energyError()), 1e-10);
+  const double r = sim->particles().radius()[0];
+  EXPECT_NEAR(r, std::cbrt(3 * (m0 + g) / (4 * M_PI * b.rho)), 1e-15);  // constant density
+}
+
+namespace {
+struct ShellRun {
+  double maxRadius = 0, goneAt = -1, maxRadiusAt = 0, minLiquid = 1e300;
+  HeatBooks books;
+  double worstMass = 0, worstEnergy = 0;
+};
+
+ShellRun scrap(double dt, double liquidPerCell, double endTime) {
+  const Ball b{7800, 30, 600, 270e3, 1800, 0.025, 300};
+  const std::string fluid = "fluid_temperature 1900 heat_transfer_coefficient 5000 cell_size 0.1 initial_liquid_mass " +
+                            std::to_string(liquidPerCell);
+  ShellRun out;
+  auto sim = testsupport::runDeck(
+      deck(b, "internal_temperature_model shell number_of_shells 10", "minimum_radius 1e-3 enable_liquid_solidification yes", fluid,
+           "", dt, "simulate time " + std::to_string(endTime) + "\n"),
+      [&](const Simulation& s) {
+        if (s.particles().nOwned() == 0) {
+          if (out.goneAt < 0) out.goneAt = s.time();
+        } else if (s.particles().radius()[0] > out.maxRadius) {
+          out.maxRadius = s.particles().radius()[0];
+          out.maxRadiusAt = s.time();
+        }
+        if (s.step() % 50 == 0) {
+          const HeatBooks hb = s.heatBooks();
+          out.worstMass = std::max(out.worstMass, std::abs(hb.massError()));
+          out.worstEnergy = std::max(out.worstEnergy, std::abs(hb.energyError()));
+          out.minLiquid = std::min(out.minLiquid, hb.liquidMass);
+        }
+      });
+  out.books = sim->heatBooks();
+  out.worstMass = std::max(out.worstMass, std::abs(out.books.massError()));
+  out.worstEnergy = std::max(out.worstEnergy, std::abs(out.books.energyError()));
+  return out;
+}
+}  // namespace
+
+// Freeze then remelt: the shell grows while the surface is below Tmelt, then the sphere
+// heats through and melts; the quasi-steady melting estimate rho L R0 / (h dT) = 105 s for
+// the sphere at Tmelt (REFERENCE.md) bounds the melting stage from below once heated.
+TEST(Solidification, ShellScrapFreezesThenRemeltsWithBooksClosed) {
+  const double R0 = 0.025, m0 = 7800 * 4.0 / 3.0 * M_PI * R0 * R0 * R0;
+  for (double dt : {0.02, 0.05}) {
+    const WallTimer t;
+    const ShellRun r = scrap(dt, 20.0, 260);
+    // Remelting from the largest radius at the quasi-steady rate rho L dr/dt = h dT.
+    const double remelt = 7800 * 270e3 * r.maxRadius / (5000 * 100);
+    std::printf("scrap dt %.2f s: shell grows to r = %.3f mm (R0 25 mm) at t = %.1f s, solidified %.4e kg, gone at %.1f s: "
+                "remelt %.1f s vs quasi-steady rho L r_max / (h dT) = %.1f s (err %.2f), worst mass error %.1e, "
+                "worst energy error %.1e, wall %.2f s\n",
+                dt, 1e3 * r.maxRadius, r.maxRadiusAt, r.books.solidifiedMass, r.goneAt, r.goneAt - r.maxRadiusAt, remelt,
+                (r.goneAt - r.maxRadiusAt) / remelt - 1, r.worstMass, r.worstEnergy, t.seconds());
+    EXPECT_GT(r.maxRadius, 1.05 * R0) << "no frozen shell grew";
+    EXPECT_GT(r.books.solidifiedMass, 0.1 * m0);
+    ASSERT_GT(r.goneAt, 0) << "the sphere should have melted away";
+    // 25 %: the estimate takes the sphere at Tmelt throughout; its core is still cold when
+    // the shell is largest, and the last cell melts on the external flux alone.
+    EXPECT_NEAR((r.goneAt - r.maxRadiusAt) / remelt, 1.0, 0.25);
+    EXPECT_LT(r.worstMass, 1e-12);
+    EXPECT_LT(r.worstEnergy, 1e-10);
+    // Everything that was solid or liquid is liquid or removed at the end.
+    EXPECT_NEAR((r.books.liquidMass + r.books.removedMass) / (m0 + 20.0), 1.0, 1e-12);
+  }
+}
+
+TEST(Solidification, TinyLiquidInventoryCapsTheGrowthExactly) {
+  const WallTimer t;
+  const double liquid = 1e-3;  // kg in the one cell, far less than the shell would take
+  const ShellRun r = scrap(0.05, liquid, 20);
+  std::printf("capped: solidified %.17g kg of %.17g kg of liquid (rel err %.1e), least liquid seen %.3e kg, max r %.4f mm, "
+              "mass error %.1e, energy error %.1e, wall %.2f s\n",
+              r.books.solidifiedMass, liquid, r.books.solidifiedMass / liquid - 1, r.minLiquid, 1e3 * r.maxRadius, r.worstMass,
+              r.worstEnergy, t.seconds());
+  EXPECT_NEAR(r.books.solidifiedMass / liquid, 1.0, 1e-12);
+  EXPECT_GE(r.minLiquid, 0.0);
+  EXPECT_LT(r.minLiquid, 1e-12 * liquid) << "the cell should run dry";
+  EXPECT_LT(r.worstMass, 1e-12);
+  EXPECT_LT(r.worstEnergy, 1e-10);
+}
+
+TEST(Solidification, ParticleMeltingMoreThanItsMassInOneStepLeavesCleanly) {
+  const WallTimer t;
+  const Ball b{917, 2.2, 2100, 334e3, 273.15, 0.002, 273.15};
+  const double m0 = b.rho * 4.0 / 3.0 * M_PI * b.R * b.R * b.R;
+  bool finite = true;
+  auto sim = testsupport::runDeck(
+      deck(b, "", "minimum_volume 1e-12", "fluid_temperature 300 heat_transfer_coefficient 0", "set particle_property heat_source 1e9\n",
+           1e-3, "simulate time_steps 3\n"),
+      [&](const Simulation& s) {
+        for (int i = 0; i < s.particles().nOwned(); ++i)
+          finite = finite && std::isfinite(s.particles().mass()[i]) && s.particles().mass()[i] >= 0 && s.particles().radius()[i] >= 0;
+      });
+  const HeatBooks hb = sim->heatBooks();
+  std::printf("1 GW on %.3e kg: %d particle(s) left, molten %.6e, liquid %.6e, removed %.1e kg, mass error %.1e, energy error %.1e, "
+              "wall %.3f s\n",
+              m0, sim->particles().nOwned(), hb.moltenMass, hb.liquidMass, hb.removedMass, hb.massError(), hb.energyError(), t.seconds());
+  EXPECT_TRUE(finite);
+  EXPECT_EQ(sim->particles().nOwned(), 0);
+  EXPECT_NEAR(hb.liquidMass / m0, 1.0, 1e-12);
+  EXPECT_LT(std::abs(hb.massError()), 1e-12);
+  EXPECT_LT(std::abs(hb.energyError()), 1e-10);
+  EXPECT_EQ(sim->summary().meltedParticles, 1);
+}
+
+TEST(Solidification, MinimumVolumeAboveAnInsertedParticleIsRefused) {
+  const Ball b{917, 2.2, 2100, 334e3, 273.15, 0.002, 260};
+  try {
+    testsupport::runDeck(deck(b, "", "minimum_volume 1e-6", "fluid_temperature 300 heat_transfer_coefficient 10", "", 1e-3,
+                              "simulate time_steps 1\n"));
+    ADD_FAILURE() << "a particle below minimum_volume at insertion ran";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    std::printf("refused: %s\n", m.c_str());
+    EXPECT_NE(m.find("test.in:5:1"), std::string::npos) << m;
+    EXPECT_NE(m.find("below the deletion threshold"), std::string::npos) << m;
+  }
+}
