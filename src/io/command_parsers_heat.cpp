@@ -1,5 +1,6 @@
-// enable_heat_transfer, enable_particle_melting: fully validated now, executed by the
-// heat-transfer and melting modules of later issues.
+// enable_heat_transfer, enable_particle_melting: validated here, executed by HeatTransfer.
+// attenuate_solidification must be > 0: the seed's "larger than 1" contradicts its own
+// default of 1, so any positive factor is accepted (README, Particle melting).
 #include "core/features.hpp"
 #include "io/command_parsers.hpp"
 #include "io/command_parsers_common.hpp"

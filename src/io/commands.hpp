@@ -200,6 +200,9 @@ struct EnableHeatTransfer {
   bool areaCorrection = false;
   std::optional<double> maximumParticleTemperature;
 };
+// enable_particle_melting minimum_volume V | minimum_radius R [disable_conduction yes|no]
+//   [enable_liquid_solidification yes|no] [attenuate_solidification ALPHA]
+// ALPHA > 0 (the seed says "larger than 1" but defaults to 1: any positive factor is taken).
 struct EnableParticleMelting {
   SourceLoc loc;
   std::optional<double> minimumVolume, minimumRadius;

@@ -122,6 +122,16 @@ void HeatTransfer::endFluidStep(ParticleStore& s, Comm& comm) {
   }
   fluid::allSum(comm.mpi(), deltas_);
   fluid::applyDeltas(*cells_, deltas_);
+  // The exchange with an evolving cell is explicit in the cell temperature: a capacity far
+  // below the step's sum of h A dt overshoots. The cells are equal everywhere, so every
+  // rank stops here together.
+  if (cells_->evolving())
+    for (std::size_t k = 0; k < cells_->temperature.size(); ++k)
+      if (!(cells_->temperature[k] > 0 && cells_->temperature[k] <= plausibleMaximum()))
+        throw RuntimeFailure("fluid cell " + std::to_string(k) + " reached temperature " + std::to_string(cells_->temperature[k]) +
+                             " K: its heat capacity (" + std::to_string(cells_->heatCapacity) +
+                             " J/K) is too small for the convection of its particles over one step; raise the per-cell heat "
+                             "capacity (fluid_heat_capacity / cell_heat_capacity) or lower simulation_timestep");
 }
 
 double HeatTransfer::growUniform(ParticleStore& s, int i, double g) {

@@ -186,6 +186,23 @@ TEST(DeckCommands2, EnableCfdCouplingConstantDefaults) {
                        .heatTransferCoefficient, 0);
 }
 
+// fluid_heat_capacity: the per-cell capacity without ranz_marshall (the deck), the
+// specific heat with it; both spellings of the per-cell capacity at once are refused.
+TEST(DeckCommands2, FluidHeatCapacityMeaningFollowsRanzMarshall) {
+  const std::string e = kHeat + "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 10 ";  // col 72
+  const auto& perCell = nth<cmd::EnableCfdCoupling>(parse(e + "fluid_heat_capacity 25\n"));
+  EXPECT_EQ(perCell.cellHeatCapacity, std::optional<double>(25));
+  EXPECT_DOUBLE_EQ(perCell.fluidHeatCapacity, 0);
+  expectOne(e + "cell_heat_capacity 25 fluid_heat_capacity 25\n", "deck.in:6:94",
+            {"'fluid_heat_capacity' and 'cell_heat_capacity' both set the heat capacity per fluid cell", "keep one"});
+  expectOne(e + "fluid_heat_capacity 0\n", "deck.in:6:92", {"'fluid_heat_capacity' must be > 0"});
+  const auto& ranz = nth<cmd::EnableCfdCoupling>(parse(
+      kHeat + "enable_cfd_coupling fluid_temperature 300 ranz_marshall fluid_conductivity 0.6 fluid_viscosity 1e-3 "
+              "fluid_density 1000 fluid_heat_capacity 4180 fluid_velocity (0,0,0) cell_heat_capacity 7\n"));
+  EXPECT_DOUBLE_EQ(ranz.fluidHeatCapacity, 4180);
+  EXPECT_EQ(ranz.cellHeatCapacity, std::optional<double>(7));
+}
+
 TEST(DeckCommands2, RestartCommands) {
   const auto d = parse(kGood);
   const auto& r = nth<cmd::ReadRestart>(d);
