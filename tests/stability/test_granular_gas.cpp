@@ -5,9 +5,9 @@
 // Verlet is symplectic) and momentum is conserved to round-off (every pair force is applied
 // to both partners with opposite signs, bit for bit).
 //
-// The issue asks for 100,000 steps; that takes about 10 minutes here, too long for CI. CI
-// runs 6,000 steps (each sphere travels ~30 radii and collides ~20 times) and prints that;
-// MELTDEM_STABILITY_FULL=1 runs the full 100,000 steps by hand with the same bounds.
+// The issue's 100,000 steps (~1.7 million collisions) take 35 s on an idle core after the
+// performance work, so CI runs them all. MELTDEM_STABILITY_QUICK=1 runs 6,000 steps (each
+// sphere still collides ~20 times) with the same bounds, for development.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@
 using namespace meltdem;
 
 TEST(GranularGas, EnergyBoundedMomentumConserved) {
-  const bool full = std::getenv("MELTDEM_STABILITY_FULL") != nullptr;
+  const bool full = std::getenv("MELTDEM_STABILITY_QUICK") == nullptr;
   const long steps = full ? 100000 : 6000;
   const int n = 5000;
   const double dt = 5e-6, L = 0.047;  // volume fraction 0.2 at r = 1 mm
@@ -60,7 +60,7 @@ TEST(GranularGas, EnergyBoundedMomentumConserved) {
   ASSERT_EQ(sim->globalCount(), n);
   std::printf("granular gas: %d spheres, %ld steps (%s),  ~%.0f collisions; worst |dE/E0| %.3e (logged %.3e), "
               "worst |P - P0| / sum m|v| %.3e (logged %.3e), peak overlap %.3f; wall %.1f s (%.3g particle-steps/s)\n",
-              n, steps, full ? "full" : "CI, MELTDEM_STABILITY_FULL=1 for 100,000", collisions, worstE,
+              n, steps, full ? "full" : "MELTDEM_STABILITY_QUICK", collisions, worstE,
               sim->summary().maxMechEnergyDrift, worstP, sim->summary().maxMomentumDrift, sim->summary().maxOverlapRatio, wall,
               n * static_cast<double>(steps) / wall);
   EXPECT_GT(collisions, 2.5 * n);  // the gas did collide (each sphere several times)
