@@ -15,6 +15,7 @@
 
 #include "core/errors.hpp"
 #include "io/checkpoint.hpp"
+#include "support/temp_dir.hpp"
 
 namespace meltdem::iotest {
 
@@ -29,33 +30,7 @@ inline int worldSize() {
   return n;
 }
 
-// /tmp/meltdem-io-<pid of rank 0>-<test name>, fresh, removed again at the end.
-class TempDir {
- public:
-  TempDir() {
-    long pid = static_cast<long>(getpid());
-    MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
-    const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = "/tmp/meltdem-io-" + std::to_string(pid) + "-" + t->test_suite_name() + "-" + t->name();
-    if (worldRank() == 0) {
-      std::filesystem::remove_all(path_);
-      std::filesystem::create_directories(path_);
-    }
-    MPI_Barrier(MPI_COMM_WORLD);
-  }
-  ~TempDir() {
-    MPI_Barrier(MPI_COMM_WORLD);
-    if (worldRank() == 0) {
-      std::error_code ec;
-      std::filesystem::remove_all(path_, ec);
-    }
-  }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using testsupport::TempDir;  // tests/support/temp_dir.hpp
 
 inline std::uint64_t mix(std::uint64_t z) {  // splitmix64 finaliser
   z += 0x9e3779b97f4a7c15ull;

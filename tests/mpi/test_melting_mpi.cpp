@@ -15,6 +15,7 @@
 
 #include "io/checkpoint.hpp"
 #include "support/deck_runner.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace meltdem;
 
@@ -84,13 +85,10 @@ TEST(MeltingMpi, IceBedMeltsAwayIdenticallyOnAnyRankCount) {
 }
 
 TEST(MeltingMpi, ShellBedCheckpointWhileDeletingResumesToTheSameEnd) {
-  int rank = 0, size = 1, pid = static_cast<int>(::getpid());
+  int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  MPI_Bcast(&pid, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  const std::string dir = "/tmp/meltdem_meltcp_" + std::to_string(pid) + "_" + std::to_string(size);
-  if (rank == 0) std::filesystem::create_directories(dir);
-  MPI_Barrier(MPI_COMM_WORLD);
+  const testsupport::TempDir scratch;
+  const std::string dir = scratch.path();
   const std::string model = "internal_temperature_model shell number_of_shells 6";
   auto straight = testsupport::runDeck(deck(model, "simulate time_steps 30000\n"), {}, MPI_COMM_WORLD);
   const std::string cp = dir + "/melt.h5";

@@ -16,6 +16,7 @@
 
 #include "io/checkpoint.hpp"
 #include "support/deck_runner.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace meltdem;
 
@@ -85,13 +86,11 @@ TEST(SolidificationMpi, SharedCellsAreBitwiseEqualOnAnyRankCount) {
 }
 
 TEST(SolidificationMpi, ShellBedWithCellsResumesBitForBit) {
-  int rank = 0, size = 1, pid = static_cast<int>(::getpid());
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int rank = 0, size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  MPI_Bcast(&pid, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  const std::string dir = "/tmp/meltdem_solidcp_" + std::to_string(pid) + "_" + std::to_string(size);
-  if (rank == 0) std::filesystem::create_directories(dir);
-  MPI_Barrier(MPI_COMM_WORLD);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const testsupport::TempDir scratch;
+  const std::string dir = scratch.path();
   // Colder ice: the shells' surfaces stay below Tmelt against the fluid's h, so frozen
   // shells grow (past the initial radius: the grid radius is checkpointed too).
   const std::string model = "internal_temperature_model shell number_of_shells 4";
@@ -134,6 +133,5 @@ TEST(SolidificationMpi, ShellBedWithCellsResumesBitForBit) {
                              "/particles/shell_grid_radius"})
       EXPECT_GT(H5Lexists(f, name, H5P_DEFAULT), 0) << name;
     H5Fclose(f);
-    std::filesystem::remove_all(dir);
   }
 }
