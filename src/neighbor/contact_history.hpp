@@ -4,7 +4,7 @@
 // (-1 - wall index). Both particles of a pair keep a copy, in the pair's canonical
 // orientation (lower id first), so the history survives the migration of either one and
 // exists exactly where the pair is computed. Between rebuilds the live values sit in the
-// neighbour list's pair slots; this store is refreshed from them at every rebuild.
+// force loop's per-pair arrays; this store is refreshed from them at every rebuild.
 #include <cstdint>
 #include <unordered_map>
 #include <vector>

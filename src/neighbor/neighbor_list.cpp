@@ -35,21 +35,36 @@ struct BinGrid {
 };
 }  // namespace
 
-std::vector<int> NeighborList::spatialOrder(const ParticleStore& store, const Vec3& lo,
-                                            const Vec3& hi, double binSize) {
-  const BinGrid g(lo, hi, binSize);
+std::uint64_t CanonicalGrid::key(const Vec3& x) const {
+  constexpr double kMax = (1 << 21) - 1;  // 21 bits per axis
+  std::uint64_t k = 0;
+  for (int a = 2; a >= 0; --a) {
+    const double c = std::floor((x[a] - lo[a]) * inv);
+    // !(c > 0) also takes NaN (a blown-up particle is reported elsewhere, not here).
+    const std::uint64_t b = !(c > 0) ? 0 : c >= kMax ? static_cast<std::uint64_t>(kMax) : static_cast<std::uint64_t>(c);
+    k = (k << 21) | b;
+  }
+  return k;
+}
+
+std::vector<int> NeighborList::spatialOrder(const ParticleStore& store, const CanonicalGrid& order) {
   const int n = store.nOwned();
-  std::vector<int> bin(static_cast<std::size_t>(n));
+  std::vector<std::uint64_t> key(static_cast<std::size_t>(n));
   const Vec3* x = store.x();
-  for (int i = 0; i < n; ++i) bin[static_cast<std::size_t>(i)] = g.index(g.coord(0, x[i].x()), g.coord(1, x[i].y()), g.coord(2, x[i].z()));
-  std::vector<int> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int p, int q) { return bin[static_cast<std::size_t>(p)] < bin[static_cast<std::size_t>(q)]; });
-  return order;
+  const std::int64_t* id = store.id();
+  for (int i = 0; i < n; ++i) key[static_cast<std::size_t>(i)] = order.key(x[i]);
+  std::vector<int> perm(static_cast<std::size_t>(n));
+  std::iota(perm.begin(), perm.end(), 0);
+  // Owned ids are unique: (key, id) is a strict total order.
+  std::sort(perm.begin(), perm.end(), [&](int p, int q) {
+    const auto kp = key[static_cast<std::size_t>(p)], kq = key[static_cast<std::size_t>(q)];
+    return kp != kq ? kp < kq : id[p] < id[q];
+  });
+  return perm;
 }
 
 void NeighborList::build(const ParticleStore& store, double skin, const Vec3& lo, const Vec3& hi,
-                         double binSize) {
+                         double binSize, const CanonicalGrid& order) {
   const BinGrid g(lo, hi, binSize);
   const int nOwned = store.nOwned();
   const int nAll = store.size();
@@ -58,11 +73,28 @@ void NeighborList::build(const ParticleStore& store, double skin, const Vec3& lo
   const double* r = store.radius();
   const std::int64_t* id = store.id();
 
+  // Canonical ranks of all local particles. Images of one particle share x and id; their
+  // shifts tell them apart (the local index only breaks ties that cannot occur).
+  key_.resize(static_cast<std::size_t>(nAll));
+  for (int i = 0; i < nAll; ++i) key_[static_cast<std::size_t>(i)] = order.key(x[i]);
+  byRank_.resize(static_cast<std::size_t>(nAll));
+  std::iota(byRank_.begin(), byRank_.end(), 0);
+  std::sort(byRank_.begin(), byRank_.end(), [&](int p, int q) {
+    const auto kp = key_[static_cast<std::size_t>(p)], kq = key_[static_cast<std::size_t>(q)];
+    if (kp != kq) return kp < kq;
+    if (id[p] != id[q]) return id[p] < id[q];
+    for (int c = 0; c < 3; ++c)
+      if (sh[p][c] != sh[q][c]) return sh[p][c] < sh[q][c];
+    return p < q;
+  });
+  rank_.resize(static_cast<std::size_t>(nAll));
+  for (int k = 0; k < nAll; ++k) rank_[static_cast<std::size_t>(byRank_[static_cast<std::size_t>(k)])] = k;
+  const int* rk = rank_.data();
+
   std::vector<Vec3> pos(static_cast<std::size_t>(nAll));
   binHead_.assign(static_cast<std::size_t>(g.total()), -1);
   next_.assign(static_cast<std::size_t>(nAll), -1);
   std::vector<std::array<int, 3>> cell(static_cast<std::size_t>(nAll));
-  // Insert in reverse so each bin's chain runs in increasing index order.
   for (int i = nAll - 1; i >= 0; --i) {
     pos[static_cast<std::size_t>(i)] = x[i] + sh[i];
     const auto& p = pos[static_cast<std::size_t>(i)];
@@ -73,10 +105,17 @@ void NeighborList::build(const ParticleStore& store, double skin, const Vec3& lo
     binHead_[static_cast<std::size_t>(b)] = i;
   }
 
+  // Walk the particles in canonical order; each takes its partners of higher rank (at
+  // least one of the two owned), sorted by rank. Particle i then meets first the partners
+  // ranked below it (in their turns, in increasing rank), then its own: increasing rank.
   pairs_.clear();
-  for (int i = 0; i < nOwned; ++i) {
+  std::vector<int> cand;
+  for (int k = 0; k < nAll; ++k) {
+    const int i = byRank_[static_cast<std::size_t>(k)];
+    const bool iOwned = i < nOwned;
     const auto& c = cell[static_cast<std::size_t>(i)];
     const Vec3& pi = pos[static_cast<std::size_t>(i)];
+    cand.clear();
     for (int dz = -1; dz <= 1; ++dz) {
       const int cz = c[2] + dz;
       if (cz < 0 || cz >= g.n[2]) continue;
@@ -87,45 +126,28 @@ void NeighborList::build(const ParticleStore& store, double skin, const Vec3& lo
           const int cx = c[0] + dx;
           if (cx < 0 || cx >= g.n[0]) continue;
           for (int j = binHead_[static_cast<std::size_t>(g.index(cx, cy, cz))]; j >= 0; j = next_[static_cast<std::size_t>(j)]) {
-            if (j < nOwned && j <= i) continue;  // owned-owned pairs once
+            if (rk[j] <= k || (!iOwned && j >= nOwned)) continue;  // once; never ghost-ghost
             const double cut = r[i] + r[j] + skin;
             if ((pi - pos[static_cast<std::size_t>(j)]).squaredNorm() >= cut * cut) continue;
-            if (id[i] < id[j]) pairs_.push_back({i, j});
-            else pairs_.push_back({j, i});
+            cand.push_back(j);
           }
         }
       }
     }
+    std::sort(cand.begin(), cand.end(), [&](int p, int q) { return rk[p] < rk[q]; });
+    for (const int j : cand) pairs_.push_back(id[i] < id[j] ? Pair{i, j} : Pair{j, i});
   }
-
-  // Slots of each owned particle, in increasing partner id.
-  slotStart_.assign(static_cast<std::size_t>(nOwned) + 1, 0);
+  partners_.assign(static_cast<std::size_t>(nOwned), 0);
   for (const Pair& p : pairs_) {
-    if (p.a < nOwned) ++slotStart_[static_cast<std::size_t>(p.a) + 1];
-    if (p.b < nOwned) ++slotStart_[static_cast<std::size_t>(p.b) + 1];
-  }
-  for (int i = 0; i < nOwned; ++i) slotStart_[static_cast<std::size_t>(i) + 1] += slotStart_[static_cast<std::size_t>(i)];
-  slots_.assign(static_cast<std::size_t>(slotStart_.back()), {0, 0});
-  std::vector<int> fill(slotStart_.begin(), slotStart_.end() - 1);
-  for (int k = 0; k < static_cast<int>(pairs_.size()); ++k) {
-    const Pair& p = pairs_[static_cast<std::size_t>(k)];
-    if (p.a < nOwned) slots_[static_cast<std::size_t>(fill[static_cast<std::size_t>(p.a)]++)] = {k, +1};
-    if (p.b < nOwned) slots_[static_cast<std::size_t>(fill[static_cast<std::size_t>(p.b)]++)] = {k, -1};
-  }
-  for (int i = 0; i < nOwned; ++i) {
-    auto partner = [&](const PairSlot& s) {
-      const Pair& p = pairs_[static_cast<std::size_t>(s.pair)];
-      return id[s.sign > 0 ? p.b : p.a];
-    };
-    std::sort(slots_.begin() + slotStart_[static_cast<std::size_t>(i)], slots_.begin() + slotStart_[static_cast<std::size_t>(i) + 1],
-              [&](const PairSlot& s, const PairSlot& t) { return partner(s) < partner(t); });
+    if (p.a < nOwned) ++partners_[static_cast<std::size_t>(p.a)];
+    if (p.b < nOwned) ++partners_[static_cast<std::size_t>(p.b)];
   }
 }
 
 std::size_t NeighborList::memoryBytes() const {
-  return pairs_.capacity() * sizeof(Pair) + slots_.capacity() * sizeof(PairSlot) +
-         slotStart_.capacity() * sizeof(int) + binHead_.capacity() * sizeof(int) +
-         next_.capacity() * sizeof(int);
+  return pairs_.capacity() * sizeof(Pair) +
+         (rank_.capacity() + byRank_.capacity() + partners_.capacity() + binHead_.capacity() + next_.capacity()) * sizeof(int) +
+         key_.capacity() * sizeof(std::uint64_t);
 }
 
 }  // namespace meltdem

@@ -1,9 +1,12 @@
 #pragma once
 // NeighborList: binned Verlet half list with a skin. Every pair of an owned particle with
 // another particle (owned or ghost) closer than ra + rb + skin appears once, oriented with
-// the lower global id first (`a`). For each owned particle the list also keeps its slots:
-// the pairs it belongs to, sorted by partner id, so forces are summed in a fixed order on
-// any rank count (DESIGN.md §3). Pair geometry uses x + shift, so periodic images are exact.
+// the lower global id first (`a`). The pairs are sorted by the canonical ranks of their two
+// particles (the lower rank, then the higher), so that walking the list each particle meets
+// its partners in increasing canonical order: adding each pair's force straight into both
+// ends sums every particle's contacts in an order that does not depend on the rank count
+// (DESIGN.md §3), with no per-pair result buffer. Pair geometry uses x + shift, so periodic
+// images are exact.
 #include <cstdint>
 #include <vector>
 
@@ -12,9 +15,13 @@
 
 namespace meltdem {
 
-struct PairSlot {
-  int pair;   // index into pairs()
-  int sign;   // +1 when this particle is the pair's `a`, -1 when it is `b`
+// The canonical order of particle images, the same on every rank count: the bin of x on a
+// grid anchored at the global box (z slowest, x fastest), then the id, then the periodic
+// shift. Bins keep neighbours close in the order, so the list walks memory nearly in order.
+struct CanonicalGrid {
+  Vec3 lo{0, 0, 0};    // global box corner (the same on every rank)
+  double inv = 1;      // 1 / bin size (a global value: the cutoff)
+  std::uint64_t key(const Vec3& x) const;
 };
 
 class NeighborList {
@@ -24,24 +31,25 @@ class NeighborList {
   };
 
   // Builds the list over all particles of the store (owned first, then ghosts), binning the
-  // box [lo, hi] (the subdomain grown by the ghost cutoff).
-  void build(const ParticleStore& store, double skin, const Vec3& lo, const Vec3& hi, double binSize);
+  // box [lo, hi] (the subdomain grown by the ghost cutoff) and ordering it by `order`.
+  void build(const ParticleStore& store, double skin, const Vec3& lo, const Vec3& hi, double binSize,
+             const CanonicalGrid& order);
 
   const std::vector<Pair>& pairs() const { return pairs_; }
-  // Slots of owned particle i: [slotBegin(i), slotEnd(i)) into slots().
-  int slotBegin(int i) const { return slotStart_[static_cast<std::size_t>(i)]; }
-  int slotEnd(int i) const { return slotStart_[static_cast<std::size_t>(i) + 1]; }
-  const std::vector<PairSlot>& slots() const { return slots_; }
+  // Number of pairs owned particle i belongs to (load-balance weight).
+  int partnerCount(int i) const { return partners_[static_cast<std::size_t>(i)]; }
+  // Canonical rank of every local particle (owned and ghosts) at the last build.
+  const std::vector<int>& canonicalRank() const { return rank_; }
   std::size_t memoryBytes() const;
 
-  // Bin index order of the owned particles (for spatial sorting before ghosts are built).
-  static std::vector<int> spatialOrder(const ParticleStore& store, const Vec3& lo,
-                                       const Vec3& hi, double binSize);
+  // The owned particles in canonical order (the permutation applied before ghosts are
+  // built, so that owned storage follows the order the list is walked in).
+  static std::vector<int> spatialOrder(const ParticleStore& store, const CanonicalGrid& order);
 
  private:
   std::vector<Pair> pairs_;
-  std::vector<int> slotStart_;
-  std::vector<PairSlot> slots_;
+  std::vector<int> rank_, byRank_, partners_;
+  std::vector<std::uint64_t> key_;
   std::vector<int> binHead_, next_;
 };
 

@@ -49,13 +49,14 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   const std::size_t np = pairs.size();
   pairHistory_.resize(np, Vec3::Zero());
   pairTouch_.resize(np, 0);
-  pairOut_.resize(np);
+  if (touching_.size() < np) touching_.resize(np);
   // Raw pointers and local accumulators: the char stores to `touch` may alias anything, so
   // members and vector internals would otherwise be reloaded after each of them.
   const NeighborList::Pair* pr = pairs.data();
   Vec3* hist = pairHistory_.data();
   char* touch = pairTouch_.data();
-  PairResult* outs = pairOut_.data();
+  TouchingPair* tp = touching_.data();
+  std::size_t nt = 0;
   const Vec3* x = store.x();
   const Vec3* sh = store.shift();
   const Vec3* v = store.v();
@@ -66,6 +67,12 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   const std::int64_t* fixed = store.fixedFlag();
   const std::int64_t* id = store.id();
   const int nOwned = store.nOwned();
+  // Forces go straight into both ends, ghosts included (their sums are never read): the
+  // list order makes each particle's sum run over its partners in canonical order.
+  Vec3* f = store.force();
+  Vec3* t = store.torque();
+  std::fill_n(f, store.size(), Vec3::Zero());
+  std::fill_n(t, store.size(), Vec3::Zero());
   double maxRatio = stats_.maxOverlapRatio, energy = 0;
   std::int64_t maxA = stats_.maxOverlapIdA, maxB = stats_.maxOverlapIdB, contacts = 0;
   for (std::size_t p = 0; p < np; ++p) {
@@ -73,15 +80,11 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     const Vec3 d = (x[a] - x[b]) + (sh[a] - sh[b]);
     const double rsum = rad[a] + rad[b];
     const double r2 = d.squaredNorm();
-    PairResult& out = outs[p];
     if (r2 >= rsum * rsum) {
-      // Apart: only what readers of an untouched pair look at (the summation skips it).
       if (touch[p]) {
         hist[p].setZero();
         touch[p] = 0;
       }
-      out.contactRadius = 0;
-      out.overlap = 0;
       continue;
     }
     const double dist = std::sqrt(r2);
@@ -101,11 +104,11 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
     const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, hist[p], dt);
     touch[p] = 1;
-    out.force = res.force;
-    out.torqueA = res.torqueA;
-    out.torqueB = res.torqueB;
-    out.contactRadius = res.contactRadius;
-    out.overlap = g.overlap;
+    f[a] += res.force;
+    t[a] += res.torqueA;
+    f[b] -= res.force;
+    t[b] += res.torqueB;
+    tp[nt++] = {static_cast<int>(p), g.overlap, res.contactRadius};
     const double ratio = g.overlap / std::min(rad[a], rad[b]);
     const bool both = a < nOwned && b < nOwned;
     if (ratio > maxRatio) {
@@ -122,28 +125,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   stats_.maxOverlapIdB = maxB;
   stats_.elasticEnergy += energy;
   stats_.contacts += contacts;
-  // Sum per owned particle in slot order (partners by increasing global id).
-  Vec3* f = store.force();
-  Vec3* t = store.torque();
-  const PairSlot* slots = list.slots().data();
-  for (int i = 0; i < nOwned; ++i) {
-    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    const int end = list.slotEnd(i);
-    for (int s = list.slotBegin(i); s < end; ++s) {
-      const PairSlot& sl = slots[s];
-      if (!touch[sl.pair]) continue;
-      const PairResult& r = outs[sl.pair];
-      if (sl.sign > 0) {
-        fi += r.force;
-        ti += r.torqueA;
-      } else {
-        fi -= r.force;
-        ti += r.torqueB;
-      }
-    }
-    f[i] = fi;
-    t[i] = ti;
-  }
+  nTouching_ = nt;
 }
 
 template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
@@ -264,7 +246,7 @@ void ContactForces::load(const ParticleStore& store, const NeighborList& list,
   const auto& pairs = list.pairs();
   pairHistory_.assign(pairs.size(), Vec3::Zero());
   pairTouch_.assign(pairs.size(), 0);
-  pairOut_.assign(pairs.size(), PairResult{});
+  nTouching_ = 0;
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const int a = pairs[p].a, b = pairs[p].b;
     const Vec3* h = a < nOwned ? in.find(id[a], id[b]) : in.find(id[b], id[a]);

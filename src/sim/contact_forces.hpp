@@ -1,13 +1,16 @@
 #pragma once
 // ContactForces: evaluates every particle-particle pair of the neighbour list once (in its
-// canonical orientation) into a pair buffer, every particle-wall contact of the owned
-// particles, and sums them per particle in the fixed slot order (partners by increasing
-// id, then walls in deck order). The loops are instantiated per combination of contact
-// sub-models, so the hot loop never branches on options. Live tangential histories sit in
-// the pair slots; save()/load() move them to and from the ContactHistoryStore at rebuilds.
+// orientation, lower id first) in list order, adding it straight into both particles, then
+// every particle-wall contact of the owned particles. The list order (NeighborList) makes
+// each particle's sum run over its partners in canonical order, then its walls in deck
+// order, on any rank count. The loops are instantiated per combination of contact
+// sub-models, so the hot loop never branches on options. Live tangential histories sit
+// in per-pair arrays beside the list; save()/load() move them to and from the
+// ContactHistoryStore at rebuilds.
 // Walls see only their candidates: the particles within radius + skin of the wall at the
 // last load() (a per-particle rule, so the same on every rank; between rebuilds no particle
 // moves farther than the skin).
+#include <span>
 #include <vector>
 
 #include "neighbor/contact_history.hpp"
@@ -32,19 +35,25 @@ class ContactForces {
   const std::vector<PrimitiveWall>& walls() const { return walls_; }
   // Sets force and torque of every owned particle to the contact sum (overwrites).
   void compute(ParticleStore& store, const NeighborList& list, double dt);
-  // Histories of active contacts -> store (before migration); store -> slots (after a rebuild,
+  // Histories of active contacts -> store (before migration); store -> pairs (after a rebuild,
   // which also picks the wall candidates with the neighbour skin).
   void save(const ParticleStore& store, const NeighborList& list, ContactHistoryStore& out) const;
   void load(const ParticleStore& store, const NeighborList& list, const ContactHistoryStore& in, double skin);
   const ContactStats& stats() const { return stats_; }
 
-  // Per pair results of the last compute (read by heat conduction later).
-  struct PairResult {
-    Vec3 force{0, 0, 0}, torqueA{0, 0, 0}, torqueB{0, 0, 0};
-    double contactRadius = 0;  // 0 when apart
-    double overlap = 0;        // 0 when apart
+  // The touching pairs of the last compute, in list order (read by heat conduction).
+  struct TouchingPair {
+    int pair;              // index into the neighbour list's pairs()
+    double overlap;        // > 0
+    double contactRadius;  // of the contact law
   };
-  const std::vector<PairResult>& pairResults() const { return pairOut_; }
+  std::span<const TouchingPair> touching() const { return {touching_.data(), nTouching_}; }
+  // Owned particles that may touch wall k before the next rebuild, in increasing index;
+  // every other particle's overlap with it is 0.
+  std::span<const int> wallCandidates(int k) const {
+    const auto u = static_cast<std::size_t>(k);
+    return {wallCand_.data() + wallCandStart_[u], wallCand_.data() + wallCandStart_[u + 1]};
+  }
   // Overlap of owned particle i with wall k at the last compute (<= 0: apart).
   double wallOverlap(int i, int k) const {
     return wallOverlap_[static_cast<std::size_t>(i) * walls_.size() + static_cast<std::size_t>(k)];
@@ -65,7 +74,8 @@ class ContactForces {
   WallFn wallFn_ = nullptr;
   std::vector<Vec3> pairHistory_;
   std::vector<char> pairTouch_;
-  std::vector<PairResult> pairOut_;
+  std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; sized to the list once
+  std::size_t nTouching_ = 0;
   std::vector<Vec3> wallHistory_;  // [owned index * nwalls + wall]
   std::vector<char> wallTouch_;
   std::vector<double> wallOverlap_;

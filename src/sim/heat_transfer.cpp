@@ -182,57 +182,48 @@ double HeatTransfer::convectionHA(const ParticleStore& s, int i) const {
 
 void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list, const ContactForces& contacts,
                                 const MaterialTable& mats) {
-  const auto& pairs = list.pairs();
-  const auto* res = contacts.pairResults().data();
-  const std::size_t np = pairs.size(), nm = k_.size();
-  // Every entry is written below (0 when apart): no zero fill first.
-  pairH_.resize(np);
+  // Only the pairs that touch this step (the force loop listed them, in list order).
+  const auto touching = contacts.touching();
+  const std::size_t nt = touching.size(), nm = k_.size();
+  pairH_.resize(nt);
   double* H = pairH_.data();
-  const NeighborList::Pair* pr = pairs.data();
+  const NeighborList::Pair* pr = list.pairs().data();
   const std::int64_t* mat = s.material();
   const double* r = s.radius();
   const bool liggghts = cfg_.conductionModel == cmd::ConductionModel::Liggghts;
   if (!particleConduction_) std::fill(pairH_.begin(), pairH_.end(), 0.0);
   else if (liggghts)
-    for (std::size_t p = 0; p < np; ++p) {
-      const double d = res[p].overlap;
-      if (d <= 0) {
-        H[p] = 0;
-        continue;
-      }
-      const int a = pr[p].a, b = pr[p].b;
-      const auto ma = static_cast<std::size_t>(mat[a]), mb = static_cast<std::size_t>(mat[b]);
-      H[p] = thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[a], r[b], d));
+    for (std::size_t k = 0; k < nt; ++k) {
+      const NeighborList::Pair& p = pr[touching[k].pair];
+      const auto ma = static_cast<std::size_t>(mat[p.a]), mb = static_cast<std::size_t>(mat[p.b]);
+      H[k] = thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[p.a], r[p.b], touching[k].overlap));
     }
   else
-    for (std::size_t p = 0; p < np; ++p) {
-      if (res[p].overlap <= 0) {
-        H[p] = 0;
-        continue;
-      }
-      const auto ma = static_cast<std::size_t>(mat[pr[p].a]), mb = static_cast<std::size_t>(mat[pr[p].b]);
+    for (std::size_t k = 0; k < nt; ++k) {
+      const NeighborList::Pair& p = pr[touching[k].pair];
+      const auto ma = static_cast<std::size_t>(mat[p.a]), mb = static_cast<std::size_t>(mat[p.b]);
       // areaFactor_ = (E*_sim / E*_real)^(1/3): the contact radius of the real material.
-      H[p] = thermal::conductanceBatchelor(k_[ma], k_[mb], res[p].contactRadius * areaFactor_[ma * nm + mb]);
+      H[k] = thermal::conductanceBatchelor(k_[ma], k_[mb], touching[k].contactRadius * areaFactor_[ma * nm + mb]);
     }
   const auto& walls = contacts.walls();
-  const int n = s.nOwned();
   const std::size_t nw = walls.size();
   wallT_.assign(nw, std::numeric_limits<double>::quiet_NaN());
   for (std::size_t w = 0; w < nw; ++w)
     if (walls[w].temperature) wallT_[w] = *walls[w].temperature;
-  wallH_.assign(static_cast<std::size_t>(n) * nw, 0.0);
-  // Wall by wall, only the walls held at a temperature (the others are adiabatic).
+  // Wall by wall, only the walls held at a temperature (the others are adiabatic), and only
+  // their candidates (no other particle can touch them): one link per touching pair.
+  wallLinks_.clear();
   for (std::size_t w = 0; w < nw; ++w) {
     if (std::isnan(wallT_[w])) continue;
     const auto mw = static_cast<std::size_t>(walls[w].material);
-    for (int i = 0; i < n; ++i) {
+    for (const int i : contacts.wallCandidates(static_cast<int>(w))) {
       const double d = contacts.wallOverlap(i, static_cast<int>(w));
       if (d <= 0) continue;
       const auto m = static_cast<std::size_t>(mat[i]);
       // The wall is a half space of the particle's own conductivity (DESIGN.md §4).
       const double Hw = liggghts ? thermal::conductanceLiggghts(k_[m], k_[m], thermal::overlapLensAreaWall(r[i], d))
                                  : thermal::conductanceBatchelor(k_[m], k_[m], std::sqrt(r[i] * d) * areaFactor_[m * nm + mw]);
-      wallH_[static_cast<std::size_t>(i) * nw + w] = Hw;
+      if (Hw > 0) wallLinks_.push_back({i, static_cast<int>(w), Hw});
     }
   }
   (void)mats;
@@ -246,20 +237,18 @@ void HeatTransfer::heatRates(ParticleStore& s, const NeighborList& list) {
   const int* start = contactStart_.data();
   const int* other = contactOther_.data();
   const double* H = contactH_.data();
-  const std::size_t nw = wallT_.size();
-  // Every entry is written below: no zero fill first.
+  // Every entry of q and ext is written below: no zero fill first. The wall links run wall
+  // by wall, so each particle adds its walls in deck order.
   q_.resize(static_cast<std::size_t>(n));
   ext_.resize(static_cast<std::size_t>(n));
+  wallQ_.assign(static_cast<std::size_t>(n), 0.0);
+  double* wallQ = wallQ_.data();
+  for (const WallLink& l : wallLinks_) wallQ[l.particle] += l.H * (wallT_[static_cast<std::size_t>(l.wall)] - T[l.particle]);
   for (int i = 0; i < n; ++i) {
     double q = 0;
     const double Ti = T[i];
     for (int k = start[i]; k < start[i + 1]; ++k) q += H[k] * (T[other[k]] - Ti);
-    double wallQ = 0;
-    for (std::size_t w = 0; w < nw; ++w) {
-      const double h = wallH_[static_cast<std::size_t>(i) * nw + w];
-      if (h > 0) wallQ += h * (wallT_[w] - Ti);
-    }
-    ext_[static_cast<std::size_t>(i)] = wallQ + src[i];
+    ext_[static_cast<std::size_t>(i)] = wallQ[i] + src[i];
     q_[static_cast<std::size_t>(i)] = q + ext_[static_cast<std::size_t>(i)];
   }
 }
@@ -274,42 +263,52 @@ void HeatTransfer::updateConductances(const ParticleStore& s, Comm& comm, const 
                                       const ContactForces& contacts, const MaterialTable& mats) {
   conductances(s, list, contacts, mats);
   const int n = s.nOwned();
-  const std::size_t nw = wallT_.size();
   // Explicit limit of this step's conductance network; half of it keeps the decay monotone.
-  // With it, the conducting contacts of each particle in slot order, so that heatRates (once
-  // per sub-step) walks only those, not every neighbour pair of the skin.
-  sumH_.resize(static_cast<std::size_t>(n));
-  contactStart_.resize(static_cast<std::size_t>(n) + 1);
-  // At most one entry per slot: size once, fill through raw pointers (no push_back).
-  contactOther_.resize(list.slots().size());
-  contactH_.resize(list.slots().size());
-  int* start = contactStart_.data();
-  int* other = contactOther_.data();
-  double* cH = contactH_.data();
-  const PairSlot* slots = list.slots().data();
+  // With it, the conducting contacts of each owned particle, so that heatRates (once per
+  // sub-step) walks only those. They are filled in list order, which gives each particle
+  // its partners in canonical order (NeighborList): the sums are rank-count independent.
+  const auto touching = contacts.touching();
+  const std::size_t nt = touching.size();
   const NeighborList::Pair* pairs = list.pairs().data();
   const double* H = pairH_.data();
-  int c = 0;
-  for (int i = 0; i < n; ++i) {
-    start[i] = c;
-    double h = 0;
-    const int end = list.slotEnd(i);
-    for (int k = list.slotBegin(i); k < end; ++k) {
-      const PairSlot& sl = slots[k];
-      const double hk = H[sl.pair];
-      if (hk == 0) continue;  // apart (adding +0 to the sums changes nothing)
-      h += hk;
-      cH[c] = hk;
-      other[c] = sl.sign > 0 ? pairs[sl.pair].b : pairs[sl.pair].a;
-      ++c;
+  sumH_.resize(static_cast<std::size_t>(n));
+  contactStart_.assign(static_cast<std::size_t>(n) + 1, 0);
+  int* start = contactStart_.data();
+  for (std::size_t k = 0; k < nt; ++k) {
+    if (H[k] == 0) continue;  // no conduction (adding +0 to the sums changes nothing)
+    const NeighborList::Pair& p = pairs[touching[k].pair];
+    if (p.a < n) ++start[p.a + 1];
+    if (p.b < n) ++start[p.b + 1];
+  }
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  contactOther_.resize(static_cast<std::size_t>(start[n]));
+  contactH_.resize(static_cast<std::size_t>(start[n]));
+  int* other = contactOther_.data();
+  double* cH = contactH_.data();
+  fill_.assign(start, start + n);
+  int* at = fill_.data();
+  for (std::size_t k = 0; k < nt; ++k) {
+    if (H[k] == 0) continue;
+    const NeighborList::Pair& p = pairs[touching[k].pair];
+    if (p.a < n) {
+      cH[at[p.a]] = H[k];
+      other[at[p.a]++] = p.b;
     }
+    if (p.b < n) {
+      cH[at[p.b]] = H[k];
+      other[at[p.b]++] = p.a;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    double h = 0;
+    for (int c = start[i]; c < start[i + 1]; ++c) h += cH[c];
     sumH_[static_cast<std::size_t>(i)] = h;
   }
-  start[n] = c;
+  // Walls after the contacts, in deck order (the links run wall by wall).
+  for (const WallLink& l : wallLinks_) sumH_[static_cast<std::size_t>(l.particle)] += l.H;
   double limit = kInf;
   for (int i = 0; i < n; ++i) {
-    double h = sumH_[static_cast<std::size_t>(i)];
-    for (std::size_t w = 0; w < nw; ++w) h += wallH_[static_cast<std::size_t>(i) * nw + w];
+    const double h = sumH_[static_cast<std::size_t>(i)];
     if (h > 0) limit = std::min(limit, outerCapacity(s, i) / h);
   }
   double glimit = kInf;

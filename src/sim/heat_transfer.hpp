@@ -4,7 +4,7 @@
 // through the contacts found by ContactForces and through walls held at a temperature,
 // convection to the builtin fluid, heat sources, and advances the internal model
 // (uniform or shell; src/thermal holds the pure physics). Heat rates on a particle are summed
-// in the same fixed slot order as forces, so temperatures are bitwise rank-count independent.
+// in the same canonical partner order as forces (NeighborList), so temperatures are bitwise rank-count independent.
 //
 // Sub-cycling: conduction between particles is explicit. When the step exceeds half the
 // network's stability limit (min C/sum H over particles, C the lumped or outer-shell
@@ -186,12 +186,17 @@ class HeatTransfer {
   std::vector<double> k_, c_, rho_;  // per material
   std::vector<double> areaFactor_;   // per material pair: (E*_sim / E*_real)^(1/3)
   FieldId fT_ = -1, fSource_ = -1, fShell_ = -1;
-  std::vector<double> pairH_;                       // per neighbour pair (W/K)
-  // This step's conducting contacts of each owned particle in slot order (H > 0 only):
+  std::vector<double> pairH_;                       // per touching pair of this step (W/K)
+  // This step's conducting contacts of each owned particle in canonical order (H > 0 only):
   // [contactStart_[i], contactStart_[i+1]) into contactH_ / contactOther_ (local index).
-  std::vector<int> contactStart_, contactOther_;
+  std::vector<int> contactStart_, contactOther_, fill_;
   std::vector<double> contactH_;
-  std::vector<double> wallH_;                       // per owned particle x wall
+  struct WallLink {
+    int particle, wall;  // owned index, wall index
+    double H;            // W/K, > 0
+  };
+  std::vector<WallLink> wallLinks_;                 // touching pairs with heated walls, wall by wall
+  std::vector<double> wallQ_;                       // per owned particle: heat from walls (W)
   std::vector<double> wallT_;                       // per wall (NaN: adiabatic)
   std::vector<double> sumH_, q_, ext_;              // per owned particle (ext: walls + source)
   std::vector<double> work_;

@@ -259,9 +259,12 @@ void Simulation::rebuild(bool scheduled) {
   comm_->checkCutoff(cutoff_);
   const Decomposition& d = comm_->decomposition();
   const Vec3 lo = d.subLo() - Vec3::Constant(cutoff_), hi = d.subHi() + Vec3::Constant(cutoff_);
-  store_.permuteOwned(NeighborList::spatialOrder(store_, lo, hi, cutoff_));
+  // The canonical order's grid: the global box and the global cutoff, so the order (and the
+  // summation order of every particle's contacts) is the same on any rank count.
+  const CanonicalGrid order{d.lo(), 1.0 / cutoff_};
+  store_.permuteOwned(NeighborList::spatialOrder(store_, order));
   comm_->exchangeGhosts(store_, cutoff_);
-  list_.build(store_, skinUsed_, lo, hi, cutoff_);
+  list_.build(store_, skinUsed_, lo, hi, cutoff_, order);
   contacts_->load(store_, list_, history_, skinUsed_);
   listValid_ = true;
   if (scheduled) {
@@ -332,7 +335,7 @@ void Simulation::balanceLoad() {
   const int n = store_.nOwned();
   std::vector<double> weight(static_cast<std::size_t>(n), 1.0);
   if (balance_->weightContacts && listValid_)
-    for (int i = 0; i < n; ++i) weight[static_cast<std::size_t>(i)] = 1.0 + (list_.slotEnd(i) - list_.slotBegin(i));
+    for (int i = 0; i < n; ++i) weight[static_cast<std::size_t>(i)] = 1.0 + list_.partnerCount(i);
   double local = 0;
   for (double w : weight) local += w;
   const double before = imbalanceFactor(mpi_, local);
@@ -347,7 +350,7 @@ void Simulation::balanceLoad() {
   const int n2 = store_.nOwned();
   double local2 = 0;
   for (int i = 0; i < n2; ++i)
-    local2 += balance_->weightContacts ? 1.0 + (list_.slotEnd(i) - list_.slotBegin(i)) : 1.0;
+    local2 += balance_->weightContacts ? 1.0 + list_.partnerCount(i) : 1.0;
   const double after = imbalanceFactor(mpi_, local2);
   log_.info("step " + std::to_string(step_) + ": load balance " + fmt(before, 4) + " -> " + fmt(after, 4) + " (max/mean " +
             (balance_->weightContacts ? "contacts+1" : "particles") + " per rank)");

@@ -4,7 +4,7 @@
 // than its radius unless E is so stiff that the run could not move in CI time.) The
 // reference is a brute-force O(N^2) search with minimum images. After every step (so at every rebuild and at every step
 // between rebuilds, where a missed pair would show) each particle's contact partners, as the
-// force loop sums them (its slots with a positive overlap), must be exactly the partners the
+// force loop sums them (its touching pairs), must be exactly the partners the
 // brute force finds touching, each once. At every rebuild the list must also hold every
 // pair closer than r_a + r_b + skin (the Verlet-list invariant that makes the steps in
 // between safe).
@@ -64,16 +64,15 @@ TEST(PolydisperseBed, ContactsMatchBruteForceAtEveryStep) {
     const ParticleStore& p = s.particles();
     const int n = p.nOwned();
     const NeighborList& list = s.neighborList();
-    const auto& results = s.contacts()->pairResults();
     const std::int64_t* id = p.id();
-    // Partners as the force loop sums them.
+    // Partners as the force loop sums them (its touching pairs).
     std::map<std::int64_t, std::multiset<std::int64_t>> engine;
-    for (int i = 0; i < n; ++i)
-      for (int k = list.slotBegin(i); k < list.slotEnd(i); ++k) {
-        const PairSlot& sl = list.slots()[static_cast<std::size_t>(k)];
-        const auto& pr = list.pairs()[static_cast<std::size_t>(sl.pair)];
-        if (results[static_cast<std::size_t>(sl.pair)].overlap > 0) engine[id[i]].insert(id[sl.sign > 0 ? pr.b : pr.a]);
-      }
+    for (const auto& tp : s.contacts()->touching()) {
+      const auto& pr = list.pairs()[static_cast<std::size_t>(tp.pair)];
+      if (tp.overlap <= 0) continue;
+      if (pr.a < n) engine[id[pr.a]].insert(id[pr.b]);
+      if (pr.b < n) engine[id[pr.b]].insert(id[pr.a]);
+    }
     // Brute force over the owned particles (one rank holds them all).
     std::map<std::int64_t, std::multiset<std::int64_t>> brute;
     std::int64_t touching = 0;

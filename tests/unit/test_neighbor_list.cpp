@@ -1,9 +1,13 @@
 // NeighborList against a brute-force O(N^2) search on a polydisperse set (radius ratio
 // 1:10): every pair closer than ra + rb + skin must be found exactly once, oriented with
-// the lower id first, and each particle's slots must run in increasing partner id.
+// the lower id first, and walking the list each particle must meet its partners in
+// increasing canonical order (grid bin of x, then id), which is what makes the force sums
+// rank-count independent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <set>
 
 #include "core/rng.hpp"
@@ -24,7 +28,8 @@ TEST(NeighborList, MatchesBruteForcePolydisperse) {
   const double skin = 0.004;
   const double cutoff = 2 * 0.05 + skin;
   NeighborList list;
-  list.build(s, skin, Vec3::Constant(-cutoff), Vec3::Constant(1 + cutoff), cutoff);
+  const CanonicalGrid order{Vec3::Zero(), 1.0 / cutoff};
+  list.build(s, skin, Vec3::Constant(-cutoff), Vec3::Constant(1 + cutoff), cutoff, order);
 
   std::set<std::pair<std::int64_t, std::int64_t>> expected, found;
   for (int i = 0; i < n; ++i)
@@ -40,15 +45,24 @@ TEST(NeighborList, MatchesBruteForcePolydisperse) {
   EXPECT_EQ(found, expected);
   ASSERT_GT(expected.size(), 100u);  // the test exercises something
 
-  for (int i = 0; i < n; ++i) {
-    std::int64_t last = -1;
-    for (int k = list.slotBegin(i); k < list.slotEnd(i); ++k) {
-      const auto& sl = list.slots()[static_cast<std::size_t>(k)];
-      const auto& p = list.pairs()[static_cast<std::size_t>(sl.pair)];
-      const int self = sl.sign > 0 ? p.a : p.b, other = sl.sign > 0 ? p.b : p.a;
-      EXPECT_EQ(self, i);
-      EXPECT_GT(s.id()[other], last);
-      last = s.id()[other];
+  // The canonical order by hand: the bin of x on the cutoff grid from the box corner,
+  // z slowest and x fastest, then the id.
+  auto canon = [&](int i) {
+    std::array<std::int64_t, 3> c{};
+    for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(std::floor(s.x()[i][k] * (1.0 / cutoff)));
+    return std::array<std::int64_t, 4>{c[2], c[1], c[0], s.id()[i]};
+  };
+  std::vector<std::array<std::int64_t, 4>> last(static_cast<std::size_t>(n), {-1, -1, -1, -1});
+  std::size_t checked = 0;
+  for (const auto& p : list.pairs()) {
+    for (const auto& [self, other] : {std::pair{p.a, p.b}, std::pair{p.b, p.a}}) {
+      EXPECT_LT(last[static_cast<std::size_t>(self)], canon(other)) << "particle " << s.id()[self] << " meets a partner out of order";
+      last[static_cast<std::size_t>(self)] = canon(other);
+      ++checked;
     }
   }
+  EXPECT_EQ(checked, 2 * expected.size());
+  std::size_t partners = 0;
+  for (int i = 0; i < n; ++i) partners += static_cast<std::size_t>(list.partnerCount(i));
+  EXPECT_EQ(partners, 2 * expected.size());
 }
