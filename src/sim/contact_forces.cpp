@@ -132,10 +132,8 @@ template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
 void ContactForces::wallLoop(ParticleStore& store, double dt) {
   const int nOwned = store.nOwned();
   const std::size_t nw = walls_.size();
-  if (wallCandStart_.size() != nw + 1 || wallOverlap_.size() != static_cast<std::size_t>(nOwned) * nw)
+  if (wallCandStart_.size() != nw + 1 || wallCandOwned_ != nOwned)
     pickWallCandidates(store, std::numeric_limits<double>::infinity());  // no load() yet: all
-  wallHistory_.resize(static_cast<std::size_t>(nOwned) * nw, Vec3::Zero());
-  wallTouch_.resize(static_cast<std::size_t>(nOwned) * nw, 0);
   const Vec3* x = store.x();
   const Vec3* v = store.v();
   const Vec3* w = store.omega();
@@ -154,7 +152,7 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
     Vec3 wallF = Vec3::Zero();
     for (int c = wallCandStart_[k]; c < wallCandStart_[k + 1]; ++c) {
       const int i = wallCand_[static_cast<std::size_t>(c)];
-      const std::size_t h = static_cast<std::size_t>(i) * nw + k;
+      const auto h = static_cast<std::size_t>(c);
       const WallContact wc = contactWith(wall, x[i], rad[i]);
       wallOverlap_[h] = wc.overlap;  // fixed particles still touch (and conduct)
       if (fixed[i]) continue;
@@ -195,10 +193,10 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
 
 void ContactForces::pickWallCandidates(const ParticleStore& store, double margin) {
   // A particle farther than radius + margin from a wall cannot reach it before the next
-  // rebuild; its overlap stays at 0 (apart) for readers such as heat conduction.
+  // rebuild; its overlap stays at 0 (apart) for readers such as heat conduction. Springs
+  // start unloaded (load() fills them in).
   const int nOwned = store.nOwned();
   const std::size_t nw = walls_.size();
-  wallOverlap_.assign(static_cast<std::size_t>(nOwned) * nw, 0.0);
   wallCandStart_.assign(nw + 1, 0);
   wallCand_.clear();
   const Vec3* x = store.x();
@@ -208,6 +206,10 @@ void ContactForces::pickWallCandidates(const ParticleStore& store, double margin
       if (contactWith(walls_[k], x[i], rad[i]).overlap > -margin) wallCand_.push_back(i);
     wallCandStart_[k + 1] = static_cast<int>(wallCand_.size());
   }
+  wallOverlap_.assign(wallCand_.size(), 0.0);
+  wallHistory_.assign(wallCand_.size(), Vec3::Zero());
+  wallTouch_.assign(wallCand_.size(), 0);
+  wallCandOwned_ = nOwned;
 }
 
 void ContactForces::compute(ParticleStore& store, const NeighborList& list, double dt) {
@@ -231,12 +233,10 @@ void ContactForces::save(const ParticleStore& store, const NeighborList& list,
     if (b < nOwned) out.add(id[b], id[a], pairHistory_[p]);
   }
   const std::size_t nw = walls_.size();
-  for (int i = 0; i < nOwned; ++i)
-    for (std::size_t k = 0; k < nw; ++k) {
-      const std::size_t h = static_cast<std::size_t>(i) * nw + k;
-      if (h < wallTouch_.size() && wallTouch_[h])
-        out.add(id[i], -1 - static_cast<std::int64_t>(k), wallHistory_[h]);
-    }
+  for (std::size_t k = 0; k < nw && wallCandStart_.size() == nw + 1; ++k)
+    for (int c = wallCandStart_[k]; c < wallCandStart_[k + 1]; ++c)
+      if (wallTouch_[static_cast<std::size_t>(c)])
+        out.add(id[wallCand_[static_cast<std::size_t>(c)]], -1 - static_cast<std::int64_t>(k), wallHistory_[static_cast<std::size_t>(c)]);
 }
 
 void ContactForces::load(const ParticleStore& store, const NeighborList& list,
@@ -256,8 +256,6 @@ void ContactForces::load(const ParticleStore& store, const NeighborList& list,
     }
   }
   const std::size_t nw = walls_.size();
-  wallHistory_.assign(static_cast<std::size_t>(nOwned) * nw, Vec3::Zero());
-  wallTouch_.assign(static_cast<std::size_t>(nOwned) * nw, 0);
   // A full skin of margin: after a rebuild outside the schedule (balance, melting) a particle
   // may travel up to skin/2 beyond its position at the last scheduled one.
   pickWallCandidates(store, skin);
@@ -265,8 +263,8 @@ void ContactForces::load(const ParticleStore& store, const NeighborList& list,
     for (int c = wallCandStart_[k]; c < wallCandStart_[k + 1]; ++c) {
       const int i = wallCand_[static_cast<std::size_t>(c)];
       if (const Vec3* h = in.find(id[i], -1 - static_cast<std::int64_t>(k))) {
-        wallHistory_[static_cast<std::size_t>(i) * nw + k] = *h;
-        wallTouch_[static_cast<std::size_t>(i) * nw + k] = 1;
+        wallHistory_[static_cast<std::size_t>(c)] = *h;
+        wallTouch_[static_cast<std::size_t>(c)] = 1;
       }
     }
 }

@@ -48,15 +48,16 @@ class ContactForces {
     double contactRadius;  // of the contact law
   };
   std::span<const TouchingPair> touching() const { return {touching_.data(), nTouching_}; }
-  // Owned particles that may touch wall k before the next rebuild, in increasing index;
-  // every other particle's overlap with it is 0.
+  // Owned particles that may touch wall k before the next rebuild, in increasing index,
+  // and their overlaps with it at the last compute (<= 0: apart). Every other particle's
+  // overlap with wall k is 0.
   std::span<const int> wallCandidates(int k) const {
     const auto u = static_cast<std::size_t>(k);
     return {wallCand_.data() + wallCandStart_[u], wallCand_.data() + wallCandStart_[u + 1]};
   }
-  // Overlap of owned particle i with wall k at the last compute (<= 0: apart).
-  double wallOverlap(int i, int k) const {
-    return wallOverlap_[static_cast<std::size_t>(i) * walls_.size() + static_cast<std::size_t>(k)];
+  std::span<const double> wallOverlaps(int k) const {
+    const auto u = static_cast<std::size_t>(k);
+    return {wallOverlap_.data() + wallCandStart_[u], wallOverlap_.data() + wallCandStart_[u + 1]};
   }
 
  private:
@@ -76,10 +77,12 @@ class ContactForces {
   std::vector<char> pairTouch_;
   std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; sized to the list once
   std::size_t nTouching_ = 0;
-  std::vector<Vec3> wallHistory_;  // [owned index * nwalls + wall]
+  // Per wall k, its candidates [start[k], start[k+1]): owned index, spring, touching, overlap.
+  std::vector<int> wallCandStart_, wallCand_;
+  std::vector<Vec3> wallHistory_;
   std::vector<char> wallTouch_;
   std::vector<double> wallOverlap_;
-  std::vector<int> wallCandStart_, wallCand_;  // per wall k: owned indices [start[k], start[k+1])
+  int wallCandOwned_ = -1;  // owned count when the candidates were picked
   ContactStats stats_;
 };
 

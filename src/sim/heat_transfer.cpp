@@ -216,8 +216,11 @@ void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list
   for (std::size_t w = 0; w < nw; ++w) {
     if (std::isnan(wallT_[w])) continue;
     const auto mw = static_cast<std::size_t>(walls[w].material);
-    for (const int i : contacts.wallCandidates(static_cast<int>(w))) {
-      const double d = contacts.wallOverlap(i, static_cast<int>(w));
+    const auto cand = contacts.wallCandidates(static_cast<int>(w));
+    const auto overlap = contacts.wallOverlaps(static_cast<int>(w));
+    for (std::size_t c = 0; c < cand.size(); ++c) {
+      const int i = cand[c];
+      const double d = overlap[c];
       if (d <= 0) continue;
       const auto m = static_cast<std::size_t>(mat[i]);
       // The wall is a half space of the particle's own conductivity (DESIGN.md §4).
