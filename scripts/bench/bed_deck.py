@@ -97,6 +97,27 @@ def lattice(n, pitch, lo, per_row, seed):
     return pts
 
 
+def fcc(n, side, overlap):
+    """Face-centred cubic packing, nearest centres 2R - overlap apart (12 touching
+    neighbours each: more contacts and list pairs per bead than any settled bed of equal
+    spheres), filled layer by layer from the floor inside the side walls."""
+    a = (2 * R - overlap) * math.sqrt(2.0)  # cubic cell edge
+    cells = int(math.floor((side - 2 * R) / a)) + 1
+    pts = []
+    layer = 0  # atomic layers a/2 apart; even ones hold (0,0) and (1/2,1/2), odd ones the others
+    while len(pts) < n:
+        offs = ((0, 0), (0.5, 0.5)) if layer % 2 == 0 else ((0.5, 0), (0, 0.5))
+        z = R + layer * a / 2
+        for j in range(cells):
+            for i in range(cells):
+                for ox, oy in offs:
+                    x, y = R + (i + ox) * a, R + (j + oy) * a
+                    if x <= side - R and y <= side - R and len(pts) < n:
+                        pts.append((x, y, z))
+        layer += 1
+    return pts
+
+
 def dump_positions(path, n):
     """Positions of a LIGGGHTS 'dump custom ... id x y z ...' (the last snapshot), in id order."""
     with open(path) as f:
@@ -221,6 +242,9 @@ def main():
     p.add_argument("--seed", type=int, default=42)
     p.add_argument("--shells", type=int, default=0, help="meltdem: shell model with this many shells (0: uniform)")
     p.add_argument("--from-dump", default=None, help="start from this LIGGGHTS dump (at rest) instead of the lattice")
+    p.add_argument("--fcc", type=float, default=None, metavar="OVERLAP",
+                   help="start from a face-centred cubic packing with this overlap (m) between neighbours "
+                        "(12 contacts per bead: an upper bound on a settled bed's contact storage; memory_check.sh)")
     p.add_argument("--log-interval", type=float, default=0.005, help="thermo interval (s), default 0.005")
     a = p.parse_args()
     if a.n < 1:
@@ -233,7 +257,13 @@ def main():
     a.heat = {"off": "off", "batchelor": "on", "liggghts": "liggghts"}[heat]
     side, height, pitch, lo, per_row, layers, top = geometry(a.n)
     os.makedirs(a.out, exist_ok=True)
-    pts = lattice(a.n, pitch, lo, per_row, a.seed) if not a.from_dump else dump_positions(a.from_dump, a.n)
+    if a.from_dump:
+        pts = dump_positions(a.from_dump, a.n)
+    elif a.fcc is not None:
+        pts = fcc(a.n, side, a.fcc)
+        height = max(height, max(p[2] for p in pts) + 4 * R)
+    else:
+        pts = lattice(a.n, pitch, lo, per_row, a.seed)
     with open(os.path.join(a.out, "particles.csv"), "w") as f:
         f.write("id,x,y,z,vx,vy,vz,radius\n")
         for i, (x, y, z) in enumerate(pts, 1):
