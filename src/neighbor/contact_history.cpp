@@ -5,45 +5,80 @@
 
 namespace meltdem {
 
+void ContactHistoryStore::compact() const {
+  if (gone_ == 0) return;
+  std::erase_if(recs_, [](const Record& r) { return r.e.partner == kGone; });  // keeps the order
+  gone_ = 0;
+}
+
+void ContactHistoryStore::ensureSorted() const {
+  if (sorted_) return;
+  compact();
+  std::sort(recs_.begin(), recs_.end(), [](const Record& p, const Record& q) {
+    return p.id != q.id ? p.id < q.id : p.e.partner < q.e.partner;
+  });
+  sorted_ = true;
+}
+
+std::pair<std::size_t, std::size_t> ContactHistoryStore::rangeOf(std::int64_t id) const {
+  ensureSorted();
+  const auto lo = std::partition_point(recs_.begin(), recs_.end(), [&](const Record& r) { return r.id < id; });
+  auto hi = lo;
+  while (hi != recs_.end() && hi->id == id) ++hi;
+  return {static_cast<std::size_t>(lo - recs_.begin()), static_cast<std::size_t>(hi - recs_.begin())};
+}
+
 const Vec3* ContactHistoryStore::find(std::int64_t id, std::int64_t partner) const {
-  const auto it = byParticle_.find(id);
-  if (it == byParticle_.end()) return nullptr;
-  for (const HistoryEntry& e : it->second)
-    if (e.partner == partner) return &e.spring;
+  const auto [lo, hi] = rangeOf(id);
+  for (std::size_t k = lo; k < hi; ++k)
+    if (recs_[k].e.partner == partner) return &recs_[k].e.spring;
   return nullptr;
 }
 
-const std::vector<HistoryEntry>* ContactHistoryStore::entries(std::int64_t id) const {
-  const auto it = byParticle_.find(id);
-  return it == byParticle_.end() ? nullptr : &it->second;
+std::size_t ContactHistoryStore::size() const {
+  ensureSorted();
+  compact();
+  return recs_.size();
 }
 
 std::vector<std::pair<std::int64_t, HistoryEntry>> ContactHistoryStore::sorted() const {
+  ensureSorted();
+  compact();
   std::vector<std::pair<std::int64_t, HistoryEntry>> out;
-  for (const auto& [id, list] : byParticle_)
-    for (const HistoryEntry& e : list) out.emplace_back(id, e);
-  std::sort(out.begin(), out.end(), [](const auto& p, const auto& q) {
-    return p.first != q.first ? p.first < q.first : p.second.partner < q.second.partner;
-  });
+  out.reserve(recs_.size());
+  for (const Record& r : recs_) out.emplace_back(r.id, r.e);
   return out;
 }
 
 void ContactHistoryStore::take(std::int64_t id, std::vector<unsigned char>& out) {
-  const auto it = byParticle_.find(id);
-  if (it == byParticle_.end()) return;
-  const std::size_t at = out.size();
-  out.resize(at + it->second.size() * sizeof(HistoryEntry));
-  std::memcpy(out.data() + at, it->second.data(), it->second.size() * sizeof(HistoryEntry));
-  byParticle_.erase(it);
+  const auto [lo, hi] = rangeOf(id);
+  for (std::size_t k = lo; k < hi; ++k) {
+    if (recs_[k].e.partner == kGone) continue;
+    const std::size_t at = out.size();
+    out.resize(at + sizeof(HistoryEntry));
+    std::memcpy(out.data() + at, &recs_[k].e, sizeof(HistoryEntry));
+    recs_[k].e.partner = kGone;
+    ++gone_;
+  }
 }
 
 void ContactHistoryStore::adopt(std::int64_t id, const unsigned char* data, std::size_t n) {
-  if (n == 0) return;
-  auto& list = byParticle_[id];
   const std::size_t k = n / sizeof(HistoryEntry);
-  const std::size_t at = list.size();
-  list.resize(at + k);
-  std::memcpy(static_cast<void*>(list.data() + at), data, k * sizeof(HistoryEntry));
+  for (std::size_t j = 0; j < k; ++j) {
+    Record r{id, {}};
+    std::memcpy(static_cast<void*>(&r.e), data + j * sizeof(HistoryEntry), sizeof(HistoryEntry));
+    recs_.push_back(r);
+  }
+  if (k > 0) sorted_ = false;
+}
+
+void ContactHistoryStore::drop(std::int64_t id) {
+  const auto [lo, hi] = rangeOf(id);
+  for (std::size_t k = lo; k < hi; ++k)
+    if (recs_[k].e.partner != kGone) {
+      recs_[k].e.partner = kGone;
+      ++gone_;
+    }
 }
 
 }  // namespace meltdem

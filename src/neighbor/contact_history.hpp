@@ -5,8 +5,11 @@
 // orientation (lower id first), so the history survives the migration of either one and
 // exists exactly where the pair is computed. Between rebuilds the live values sit in the
 // force loop's per-pair arrays; this store is refreshed from them at every rebuild.
+//
+// Storage is one flat array of 40-byte records, sorted by (id, partner) on demand (the
+// first lookup after additions): a hash map of per-particle vectors cost about twice that
+// per spring in nodes, heap blocks and capacity slack, and it is alive at every rebuild.
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -21,23 +24,43 @@ struct HistoryEntry {
 
 class ContactHistoryStore : public MigrationPayload {
  public:
-  void clear() { byParticle_.clear(); }
-  void add(std::int64_t id, std::int64_t partner, const Vec3& spring) {
-    byParticle_[id].push_back({partner, spring});
+  void clear() {
+    recs_.clear();
+    sorted_ = true;
+    gone_ = 0;
   }
-  // The spring of (id, partner), or nullptr when that contact was not active.
+  // Room for n records (save() knows the count; avoids the slack of repeated growth).
+  void reserve(std::size_t n) { recs_.reserve(n); }
+  void add(std::int64_t id, std::int64_t partner, const Vec3& spring) {
+    recs_.push_back({id, {partner, spring}});
+    sorted_ = false;
+  }
+  // The spring of (id, partner), or nullptr when that contact was not active. The pointer
+  // is valid until the store changes.
   const Vec3* find(std::int64_t id, std::int64_t partner) const;
-  const std::vector<HistoryEntry>* entries(std::int64_t id) const;
-  std::size_t particleCount() const { return byParticle_.size(); }
+  std::size_t size() const;
   // All entries in increasing (id, partner) order (checkpoints, tests).
   std::vector<std::pair<std::int64_t, HistoryEntry>> sorted() const;
 
   void take(std::int64_t id, std::vector<unsigned char>& out) override;
   void adopt(std::int64_t id, const unsigned char* data, std::size_t n) override;
-  void drop(std::int64_t id) override { byParticle_.erase(id); }
+  void drop(std::int64_t id) override;
 
  private:
-  std::unordered_map<std::int64_t, std::vector<HistoryEntry>> byParticle_;
+  struct Record {
+    std::int64_t id;
+    HistoryEntry e;
+  };
+  // Taken or dropped records keep their place (the order by id holds, and lookups scan an
+  // id's few records) with this partner, which no wall or particle has; compact() removes
+  // them (before a sort, or when all records are read).
+  static constexpr std::int64_t kGone = INT64_MIN;
+  void compact() const;
+  void ensureSorted() const;
+  std::pair<std::size_t, std::size_t> rangeOf(std::int64_t id) const;
+  mutable std::vector<Record> recs_;
+  mutable bool sorted_ = true;
+  mutable std::size_t gone_ = 0;
 };
 
 }  // namespace meltdem

@@ -226,6 +226,11 @@ void ContactForces::save(const ParticleStore& store, const NeighborList& list,
   const int nOwned = store.nOwned();
   const std::int64_t* id = store.id();
   const auto& pairs = list.pairs();
+  std::size_t count = 0;
+  for (std::size_t p = 0; p < pairs.size() && p < pairTouch_.size(); ++p)
+    if (pairTouch_[p]) count += (pairs[p].a < nOwned) + (pairs[p].b < nOwned);
+  for (const char w : wallTouch_) count += w ? 1 : 0;
+  out.reserve(count);
   for (std::size_t p = 0; p < pairs.size() && p < pairTouch_.size(); ++p) {
     if (!pairTouch_[p]) continue;
     const int a = pairs[p].a, b = pairs[p].b;
