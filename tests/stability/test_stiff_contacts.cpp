@@ -14,6 +14,7 @@
 #include "contact/timestep_limits.hpp"
 #include "core/timer.hpp"
 #include "support/deck_runner.hpp"
+#include "support/expect_refused.hpp"
 
 using namespace meltdem;
 
@@ -126,16 +127,5 @@ TEST(StiffContacts, StepAboveHertzTimeRefusedBeforeStep1) {
   const double tHertz = contact::hertzContactTime(kRho * 4.0 / 3.0 * M_PI * kR * kR * kR, kR, kE / (2 * (1 - kNu * kNu)), 4e4);
   const double dt = 0.95 * rayleigh();
   ASSERT_GT(dt, tHertz);
-  bool stepped = false;
-  try {
-    testsupport::runDeck(deck(dt, 2e4, 1e-6), [&](const Simulation&) { stepped = true; });
-    FAIL() << "not refused";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    std::printf("refused: %s\n", msg.c_str());
-    EXPECT_NE(msg.find("test.in:10:1"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("Hertz contact time"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("soften youngsModulus"), std::string::npos) << msg;
-  }
-  EXPECT_FALSE(stepped);
+  testsupport::expectRefused(deck(dt, 2e4, 1e-6), {"test.in:10:1", "Hertz contact time", "soften youngsModulus"});
 }

@@ -15,6 +15,7 @@
 #include "core/errors.hpp"
 #include "core/timer.hpp"
 #include "support/deck_runner.hpp"
+#include "support/expect_refused.hpp"
 
 using namespace meltdem;
 
@@ -122,14 +123,6 @@ TEST(HeatEngine, StiffThermalContactSubCycles) {
 }
 
 TEST(HeatEngine, ExplicitFiftyShellsAreRefusedWithTheRemedy) {
-  try {
-    testsupport::runDeck(copper("internal_temperature_model shell number_of_shells 50 shell_solver explicit"));
-    ADD_FAILURE() << "an unstable explicit shell model ran";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    std::printf("refused: %s\n", m.c_str());
-    EXPECT_NE(m.find("test.in:5:1"), std::string::npos) << m;
-    EXPECT_NE(m.find("stable only for time steps below"), std::string::npos) << m;
-    EXPECT_NE(m.find("shell_solver implicit"), std::string::npos) << m;
-  }
+  testsupport::expectRefused(copper("internal_temperature_model shell number_of_shells 50 shell_solver explicit"),
+                             {"test.in:5:1", "stable only for time steps below", "shell_solver implicit"});
 }

@@ -17,6 +17,7 @@
 
 #include "core/timer.hpp"
 #include "support/deck_runner.hpp"
+#include "support/expect_refused.hpp"
 
 using namespace meltdem;
 
@@ -185,14 +186,7 @@ TEST(Solidification, ParticleMeltingMoreThanItsMassInOneStepLeavesCleanly) {
 
 TEST(Solidification, MinimumVolumeAboveAnInsertedParticleIsRefused) {
   const Ball b{917, 2.2, 2100, 334e3, 273.15, 0.002, 260};
-  try {
-    testsupport::runDeck(deck(b, "", "minimum_volume 1e-6", "fluid_temperature 300 heat_transfer_coefficient 10", "", 1e-3,
-                              "simulate time_steps 1\n"));
-    ADD_FAILURE() << "a particle below minimum_volume at insertion ran";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    std::printf("refused: %s\n", m.c_str());
-    EXPECT_NE(m.find("test.in:5:1"), std::string::npos) << m;
-    EXPECT_NE(m.find("below the deletion threshold"), std::string::npos) << m;
-  }
+  testsupport::expectRefused(deck(b, "", "minimum_volume 1e-6", "fluid_temperature 300 heat_transfer_coefficient 10", "", 1e-3,
+                                  "simulate time_steps 1\n"),
+                             {"test.in:5:1", "below the deletion threshold"});
 }
