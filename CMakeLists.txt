@@ -56,6 +56,11 @@ if(NOT MELTDEM_THERMAL)
   endif()
 endif()
 add_library(meltdem_lib STATIC ${MELTDEM_SOURCES})
+# The SIMD contact law: no FMA contraction (lanes and the scalar law agree to the bit on
+# every ISA), no errno from sqrt and no trapping-math (so it vectorises), OpenMP SIMD
+# pragmas only (no OpenMP runtime).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/contact/hertz_batch.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 target_include_directories(meltdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(meltdem_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(meltdem_lib PUBLIC ${HDF5_DEFINITIONS})

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <type_traits>
 
 namespace meltdem {
 
-ContactForces::ContactForces(const MaterialTable& materials, std::vector<PrimitiveWall> walls)
-    : mat_(materials), walls_(std::move(walls)) {
+ContactForces::ContactForces(const MaterialTable& materials, std::vector<PrimitiveWall> walls, bool imageShifts)
+    : mat_(materials), walls_(std::move(walls)), imageShifts_(imageShifts),
+      batch_(std::make_unique<contact::HertzBatch>()) {
   using NM = cmd::NormalModel;
   using TM = cmd::TangentialModel;
   using RM = cmd::RollingModel;
@@ -75,41 +78,16 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   std::fill_n(t, store.size(), Vec3::Zero());
   double maxRatio = stats_.maxOverlapRatio, energy = 0;
   std::int64_t maxA = stats_.maxOverlapIdA, maxB = stats_.maxOverlapIdB, contacts = 0;
-  for (std::size_t p = 0; p < np; ++p) {
-    const int a = pr[p].a, b = pr[p].b;
-    const Vec3 d = (x[a] - x[b]) + (sh[a] - sh[b]);
-    const double rsum = rad[a] + rad[b];
-    const double r2 = d.squaredNorm();
-    if (r2 >= rsum * rsum) {
-      if (touch[p]) {
-        hist[p].setZero();
-        touch[p] = 0;
-      }
-      continue;
-    }
-    const double dist = std::sqrt(r2);
-    contact::ContactGeom g;
-    g.overlap = rsum - dist;
-    g.n = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
-    g.Reff = rad[a] * rad[b] / rsum;
-    if (fixed[a] && !fixed[b]) g.meff = m[b];
-    else if (fixed[b] && !fixed[a]) g.meff = m[a];
-    else g.meff = m[a] * m[b] / (m[a] + m[b]);
-    g.armA = rad[a] - 0.5 * g.overlap;
-    g.armB = rad[b] - 0.5 * g.overlap;
-    g.va = v[a];
-    g.vb = v[b];
-    g.wa = w[a];
-    g.wb = w[b];
-    const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
-    const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, hist[p], dt);
+  // Adds one evaluated contact to both ends and the books, in list order.
+  auto book = [&](std::size_t p, int a, int b, const Vec3& force, const Vec3& torqueA,
+                  const Vec3& torqueB, double overlap, double ratio, double contactRadius,
+                  double elastic) {
     touch[p] = 1;
-    f[a] += res.force;
-    t[a] += res.torqueA;
-    f[b] -= res.force;
-    t[b] += res.torqueB;
-    tp[nt++] = {static_cast<int>(p), g.overlap, res.contactRadius};
-    const double ratio = g.overlap / std::min(rad[a], rad[b]);
+    f[a] += force;
+    t[a] += torqueA;
+    f[b] -= force;
+    t[b] += torqueB;
+    tp[nt++] = {static_cast<int>(p), overlap, contactRadius};
     const bool both = a < nOwned && b < nOwned;
     if (ratio > maxRatio) {
       maxRatio = ratio;
@@ -117,8 +95,129 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
       maxB = id[b];
     }
     // A pair with a ghost is computed on two ranks: each books half of it.
-    energy += (both ? 1.0 : 0.5) * res.elasticEnergy;
+    energy += (both ? 1.0 : 0.5) * elastic;
     contacts += both ? 2 : 1;
+  };
+  if constexpr (N == cmd::NormalModel::Hertz) {
+    // Touching pairs are gathered into SIMD lanes, evaluated a batch at a time, and booked
+    // in list order: the same sums, in the same order, as one pair at a time.
+    contact::HertzBatch& bt = *batch_;
+    constexpr int kLanes = contact::HertzBatch::kLanes;
+    int lane[kLanes];  // list index of each lane
+    int nb = 0;
+    auto flush = [&] {
+      contact::hertzBatch(bt, nb, dt, T, R);
+      for (int k = 0; k < nb; ++k) {
+        const auto p = static_cast<std::size_t>(lane[k]);
+        const int a = pr[p].a, b = pr[p].b;
+        if constexpr (T == cmd::TangentialModel::History) hist[p] = Vec3(bt.hx[k], bt.hy[k], bt.hz[k]);
+        book(p, a, b, Vec3(bt.fx[k], bt.fy[k], bt.fz[k]), Vec3(bt.tax[k], bt.tay[k], bt.taz[k]),
+             Vec3(bt.tbx[k], bt.tby[k], bt.tbz[k]), bt.overlap[k], bt.ratio[k],
+             bt.contactRadius[k], bt.energy[k]);
+      }
+      nb = 0;
+    };
+    // Lanes that every pair fills alike are filled once: the parameters of a one-material
+    // scene, and the mass override when no local particle is fixed.
+    const bool oneMaterial = mat_.count() == 1;
+    if (oneMaterial) {
+      const contact::PairParams& pp = mat_.particlePair(0, 0);
+      std::fill_n(bt.Estar, kLanes, pp.Estar);
+      std::fill_n(bt.Gstar, kLanes, pp.Gstar);
+      std::fill_n(bt.damp, kLanes, contact::hertzDamp(pp));
+      std::fill_n(bt.mu, kLanes, pp.friction);
+      std::fill_n(bt.muRoll, kLanes, pp.rollingFriction);
+    }
+    const bool anyFixed = std::any_of(fixed, fixed + store.size(), [](std::int64_t q) { return q != 0; });
+    if (!anyFixed) std::fill_n(bt.mOverride, kLanes, 0.0);
+    // Without periodic boundaries every image shift is 0: the loop skips adding them (the
+    // same choice on every rank, made from the deck).
+    auto gather = [&](auto shifted) {
+      for (std::size_t p = 0; p < np; ++p) {
+        const int a = pr[p].a, b = pr[p].b;
+        Vec3 d = x[a] - x[b];
+        if constexpr (decltype(shifted)::value) d += sh[a] - sh[b];
+        const double rsum = rad[a] + rad[b];
+        if (d.squaredNorm() >= rsum * rsum) {
+          if (touch[p]) {
+            hist[p].setZero();
+            touch[p] = 0;
+          }
+          continue;
+        }
+        const int k = nb++;
+        lane[k] = static_cast<int>(p);
+        bt.dx[k] = d.x();
+        bt.dy[k] = d.y();
+        bt.dz[k] = d.z();
+        bt.ra[k] = rad[a];
+        bt.rb[k] = rad[b];
+        bt.ma[k] = m[a];
+        bt.mb[k] = m[b];
+        if (anyFixed) bt.mOverride[k] = (fixed[a] != 0) == (fixed[b] != 0) ? 0.0 : fixed[a] ? m[b] : m[a];
+        bt.vax[k] = v[a].x();
+        bt.vay[k] = v[a].y();
+        bt.vaz[k] = v[a].z();
+        bt.vbx[k] = v[b].x();
+        bt.vby[k] = v[b].y();
+        bt.vbz[k] = v[b].z();
+        bt.wax[k] = w[a].x();
+        bt.way[k] = w[a].y();
+        bt.waz[k] = w[a].z();
+        bt.wbx[k] = w[b].x();
+        bt.wby[k] = w[b].y();
+        bt.wbz[k] = w[b].z();
+        if (!oneMaterial) {
+          const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
+          bt.Estar[k] = pp.Estar;
+          bt.Gstar[k] = pp.Gstar;
+          bt.damp[k] = contact::hertzDamp(pp);
+          bt.mu[k] = pp.friction;
+          bt.muRoll[k] = pp.rollingFriction;
+        }
+        if constexpr (T == cmd::TangentialModel::History) {
+          bt.hx[k] = hist[p].x();
+          bt.hy[k] = hist[p].y();
+          bt.hz[k] = hist[p].z();
+        }
+        if (nb == kLanes) flush();
+      }
+    };
+    if (imageShifts_) gather(std::true_type{});
+    else gather(std::false_type{});
+    if (nb > 0) flush();
+  } else {
+    for (std::size_t p = 0; p < np; ++p) {
+      const int a = pr[p].a, b = pr[p].b;
+      const Vec3 d = (x[a] - x[b]) + (sh[a] - sh[b]);
+      const double rsum = rad[a] + rad[b];
+      const double r2 = d.squaredNorm();
+      if (r2 >= rsum * rsum) {
+        if (touch[p]) {
+          hist[p].setZero();
+          touch[p] = 0;
+        }
+        continue;
+      }
+      const double dist = std::sqrt(r2);
+      contact::ContactGeom g;
+      g.overlap = rsum - dist;
+      g.n = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
+      g.Reff = rad[a] * rad[b] / rsum;
+      if (fixed[a] && !fixed[b]) g.meff = m[b];
+      else if (fixed[b] && !fixed[a]) g.meff = m[a];
+      else g.meff = m[a] * m[b] / (m[a] + m[b]);
+      g.armA = rad[a] - 0.5 * g.overlap;
+      g.armB = rad[b] - 0.5 * g.overlap;
+      g.va = v[a];
+      g.vb = v[b];
+      g.wa = w[a];
+      g.wb = w[b];
+      const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
+      const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, hist[p], dt);
+      book(p, a, b, res.force, res.torqueA, res.torqueB, g.overlap,
+           g.overlap / std::min(rad[a], rad[b]), res.contactRadius, res.elasticEnergy);
+    }
   }
   stats_.maxOverlapRatio = maxRatio;
   stats_.maxOverlapIdA = maxA;

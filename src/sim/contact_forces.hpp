@@ -10,9 +10,11 @@
 // Walls see only their candidates: the particles within radius + skin of the wall at the
 // last load() (a per-particle rule, so the same on every rank; between rebuilds no particle
 // moves farther than the skin).
+#include <memory>
 #include <span>
 #include <vector>
 
+#include "contact/hertz_batch.hpp"
 #include "neighbor/contact_history.hpp"
 #include "neighbor/neighbor_list.hpp"
 #include "sim/material_table.hpp"
@@ -30,7 +32,8 @@ struct ContactStats {
 
 class ContactForces {
  public:
-  ContactForces(const MaterialTable& materials, std::vector<PrimitiveWall> walls);
+  // imageShifts: the scene has a periodic boundary, so ghosts may carry image shifts.
+  ContactForces(const MaterialTable& materials, std::vector<PrimitiveWall> walls, bool imageShifts);
 
   const std::vector<PrimitiveWall>& walls() const { return walls_; }
   // Sets force and torque of every owned particle to the contact sum (overwrites).
@@ -71,12 +74,14 @@ class ContactForces {
   using WallFn = void (ContactForces::*)(ParticleStore&, double);
   const MaterialTable& mat_;
   std::vector<PrimitiveWall> walls_;
+  bool imageShifts_;
   PairFn pairFn_ = nullptr;
   WallFn wallFn_ = nullptr;
   std::vector<Vec3> pairHistory_;
   std::vector<char> pairTouch_;
   std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; sized to the list once
   std::size_t nTouching_ = 0;
+  std::unique_ptr<contact::HertzBatch> batch_;  // SIMD lanes of the Hertz pair loop
   // Per wall k, its candidates [start[k], start[k+1]): owned index, spring, touching, overlap.
   std::vector<int> wallCandStart_, wallCand_;
   std::vector<Vec3> wallHistory_;

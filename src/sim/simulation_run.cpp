@@ -96,7 +96,7 @@ void Simulation::prepareRun(const SourceLoc& loc) {
   if (!contacts_ || wallsChanged_) {
     // Keep the live histories across the change: they go to the store, then come back.
     invalidateList();
-    contacts_ = std::make_unique<ContactForces>(*materials_, walls_);
+    contacts_ = std::make_unique<ContactForces>(*materials_, walls_, periodic_[0] || periodic_[1] || periodic_[2]);
     wallsChanged_ = false;
   }
   // Radii bound the cutoff; the skin default is half the largest radius.
