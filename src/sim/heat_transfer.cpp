@@ -182,29 +182,35 @@ double HeatTransfer::convectionHA(const ParticleStore& s, int i) const {
 
 void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list, const ContactForces& contacts,
                                 const MaterialTable& mats) {
-  // Only the pairs that touch this step (the force loop listed them, in list order).
+  // Only the pairs that touch this step (the force loop listed them, in list order). Each
+  // conducting one becomes a link, and its H joins both ends' sum of H in list order, which
+  // is each particle's canonical partner order (NeighborList): rank-count independent.
+  // Ghost entries of the sums are written too and never read.
   const auto touching = contacts.touching();
   const std::size_t nt = touching.size(), nm = k_.size();
-  pairH_.resize(nt);
-  double* H = pairH_.data();
   const NeighborList::Pair* pr = list.pairs().data();
   const std::int64_t* mat = s.material();
   const double* r = s.radius();
   const bool liggghts = cfg_.conductionModel == cmd::ConductionModel::Liggghts;
-  if (!particleConduction_) std::fill(pairH_.begin(), pairH_.end(), 0.0);
-  else if (liggghts)
+  links_.resize(nt);
+  Link* link = links_.data();
+  std::size_t nl = 0;
+  sumH_.assign(static_cast<std::size_t>(s.size()), 0.0);
+  double* sumH = sumH_.data();
+  if (particleConduction_)
     for (std::size_t k = 0; k < nt; ++k) {
       const NeighborList::Pair& p = pr[touching[k].pair];
       const auto ma = static_cast<std::size_t>(mat[p.a]), mb = static_cast<std::size_t>(mat[p.b]);
-      H[k] = thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[p.a], r[p.b], touching[k].overlap));
+      // Batchelor: areaFactor_ = (E*_sim / E*_real)^(1/3) gives the real material's contact radius.
+      const double H =
+          liggghts ? thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[p.a], r[p.b], touching[k].overlap))
+                   : thermal::conductanceBatchelor(k_[ma], k_[mb], touching[k].contactRadius * areaFactor_[ma * nm + mb]);
+      if (H == 0) continue;  // no conduction (adding +0 to the sums changes nothing)
+      link[nl++] = {p.a, p.b, H};
+      sumH[p.a] += H;
+      sumH[p.b] += H;
     }
-  else
-    for (std::size_t k = 0; k < nt; ++k) {
-      const NeighborList::Pair& p = pr[touching[k].pair];
-      const auto ma = static_cast<std::size_t>(mat[p.a]), mb = static_cast<std::size_t>(mat[p.b]);
-      // areaFactor_ = (E*_sim / E*_real)^(1/3): the contact radius of the real material.
-      H[k] = thermal::conductanceBatchelor(k_[ma], k_[mb], touching[k].contactRadius * areaFactor_[ma * nm + mb]);
-    }
+  links_.resize(nl);
   const auto& walls = contacts.walls();
   const std::size_t nw = walls.size();
   wallT_.assign(nw, std::numeric_limits<double>::quiet_NaN());
@@ -233,26 +239,28 @@ void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list
 }
 
 void HeatTransfer::heatRates(ParticleStore& s, const NeighborList& list) {
-  (void)list;  // the contacts of this step were compacted by updateConductances
+  (void)list;  // the conducting contacts of this step are the links of conductances()
   const int n = s.nOwned();
   const double* T = s.col<double>(fT_);
   const double* src = s.col<double>(fSource_);
-  const int* start = contactStart_.data();
-  const int* other = contactOther_.data();
-  const double* H = contactH_.data();
-  // Every entry of q and ext is written below: no zero fill first. The wall links run wall
-  // by wall, so each particle adds its walls in deck order.
-  q_.resize(static_cast<std::size_t>(n));
+  // Link by link in list order, into both ends (ghosts too, never read): each particle's
+  // sum runs over its partners in canonical order. b receives -(H (T_b - T_a)), which is
+  // H (T_a - T_b) to the bit.
+  q_.assign(static_cast<std::size_t>(s.size()), 0.0);
+  double* q = q_.data();
+  for (const Link& l : links_) {
+    const double flow = l.H * (T[l.b] - T[l.a]);
+    q[l.a] += flow;
+    q[l.b] -= flow;
+  }
+  // The wall links run wall by wall, so each particle adds its walls in deck order.
   ext_.resize(static_cast<std::size_t>(n));
   wallQ_.assign(static_cast<std::size_t>(n), 0.0);
   double* wallQ = wallQ_.data();
   for (const WallLink& l : wallLinks_) wallQ[l.particle] += l.H * (wallT_[static_cast<std::size_t>(l.wall)] - T[l.particle]);
   for (int i = 0; i < n; ++i) {
-    double q = 0;
-    const double Ti = T[i];
-    for (int k = start[i]; k < start[i + 1]; ++k) q += H[k] * (T[other[k]] - Ti);
     ext_[static_cast<std::size_t>(i)] = wallQ[i] + src[i];
-    q_[static_cast<std::size_t>(i)] = q + ext_[static_cast<std::size_t>(i)];
+    q[i] += ext_[static_cast<std::size_t>(i)];
   }
 }
 
@@ -267,46 +275,6 @@ void HeatTransfer::updateConductances(const ParticleStore& s, Comm& comm, const 
   conductances(s, list, contacts, mats);
   const int n = s.nOwned();
   // Explicit limit of this step's conductance network; half of it keeps the decay monotone.
-  // With it, the conducting contacts of each owned particle, so that heatRates (once per
-  // sub-step) walks only those. They are filled in list order, which gives each particle
-  // its partners in canonical order (NeighborList): the sums are rank-count independent.
-  const auto touching = contacts.touching();
-  const std::size_t nt = touching.size();
-  const NeighborList::Pair* pairs = list.pairs().data();
-  const double* H = pairH_.data();
-  sumH_.resize(static_cast<std::size_t>(n));
-  contactStart_.assign(static_cast<std::size_t>(n) + 1, 0);
-  int* start = contactStart_.data();
-  for (std::size_t k = 0; k < nt; ++k) {
-    if (H[k] == 0) continue;  // no conduction (adding +0 to the sums changes nothing)
-    const NeighborList::Pair& p = pairs[touching[k].pair];
-    if (p.a < n) ++start[p.a + 1];
-    if (p.b < n) ++start[p.b + 1];
-  }
-  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
-  contactOther_.resize(static_cast<std::size_t>(start[n]));
-  contactH_.resize(static_cast<std::size_t>(start[n]));
-  int* other = contactOther_.data();
-  double* cH = contactH_.data();
-  fill_.assign(start, start + n);
-  int* at = fill_.data();
-  for (std::size_t k = 0; k < nt; ++k) {
-    if (H[k] == 0) continue;
-    const NeighborList::Pair& p = pairs[touching[k].pair];
-    if (p.a < n) {
-      cH[at[p.a]] = H[k];
-      other[at[p.a]++] = p.b;
-    }
-    if (p.b < n) {
-      cH[at[p.b]] = H[k];
-      other[at[p.b]++] = p.a;
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    double h = 0;
-    for (int c = start[i]; c < start[i + 1]; ++c) h += cH[c];
-    sumH_[static_cast<std::size_t>(i)] = h;
-  }
   // Walls after the contacts, in deck order (the links run wall by wall).
   for (const WallLink& l : wallLinks_) sumH_[static_cast<std::size_t>(l.particle)] += l.H;
   double limit = kInf;

@@ -186,11 +186,11 @@ class HeatTransfer {
   std::vector<double> k_, c_, rho_;  // per material
   std::vector<double> areaFactor_;   // per material pair: (E*_sim / E*_real)^(1/3)
   FieldId fT_ = -1, fSource_ = -1, fShell_ = -1;
-  std::vector<double> pairH_;                       // per touching pair of this step (W/K)
-  // This step's conducting contacts of each owned particle in canonical order (H > 0 only):
-  // [contactStart_[i], contactStart_[i+1]) into contactH_ / contactOther_ (local index).
-  std::vector<int> contactStart_, contactOther_, fill_;
-  std::vector<double> contactH_;
+  struct Link {
+    int a, b;  // local indices, in the neighbour list's orientation
+    double H;  // W/K, != 0
+  };
+  std::vector<Link> links_;                         // this step's conducting contacts, list order
   struct WallLink {
     int particle, wall;  // owned index, wall index
     double H;            // W/K, > 0
@@ -198,7 +198,8 @@ class HeatTransfer {
   std::vector<WallLink> wallLinks_;                 // touching pairs with heated walls, wall by wall
   std::vector<double> wallQ_;                       // per owned particle: heat from walls (W)
   std::vector<double> wallT_;                       // per wall (NaN: adiabatic)
-  std::vector<double> sumH_, q_, ext_;              // per owned particle (ext: walls + source)
+  std::vector<double> sumH_, q_;                    // per local particle (ghost entries unused)
+  std::vector<double> ext_;                         // per owned particle: walls + source (W)
   std::vector<double> work_;
   double heatInLocal_ = 0, referenceLocal_ = 0;
   double lastLimit_ = 1e300;
