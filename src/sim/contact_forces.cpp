@@ -87,7 +87,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     t[a] += torqueA;
     f[b] -= force;
     t[b] += torqueB;
-    tp[nt++] = {static_cast<int>(p), overlap, contactRadius};
+    tp[nt++] = {a, b, overlap, contactRadius};
     const bool both = a < nOwned && b < nOwned;
     if (ratio > maxRatio) {
       maxRatio = ratio;

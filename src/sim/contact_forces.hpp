@@ -46,7 +46,7 @@ class ContactForces {
 
   // The touching pairs of the last compute, in list order (read by heat conduction).
   struct TouchingPair {
-    int pair;              // index into the neighbour list's pairs()
+    int a, b;              // local indices, as in the neighbour list's pair
     double overlap;        // > 0
     double contactRadius;  // of the contact law
   };

@@ -47,6 +47,11 @@ HeatTransfer::HeatTransfer(const cmd::EnableHeatTransfer& cfg,
     rho_.push_back(m.density);
   }
   if (!missing.empty()) throw InputError(missing);
+  // 2 x the harmonic mean of the conductivities, per material pair: H = that x sqrt(A)
+  // (LIGGGHTS) or x the contact radius (Batchelor), as thermal/conductance.hpp computes it.
+  twoMeanK_.resize(n * n);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) twoMeanK_[a * n + b] = 2 * thermal::harmonicMean2(k_[a], k_[b]);
   areaFactor_.assign(n * n, 1.0);
   if (cfg.areaCorrection)
     for (std::size_t a = 0; a < n; ++a)
@@ -188,7 +193,7 @@ void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list
   // Ghost entries of the sums are written too and never read.
   const auto touching = contacts.touching();
   const std::size_t nt = touching.size(), nm = k_.size();
-  const NeighborList::Pair* pr = list.pairs().data();
+  (void)list;
   const std::int64_t* mat = s.material();
   const double* r = s.radius();
   const bool liggghts = cfg_.conductionModel == cmd::ConductionModel::Liggghts;
@@ -197,19 +202,27 @@ void HeatTransfer::conductances(const ParticleStore& s, const NeighborList& list
   std::size_t nl = 0;
   sumH_.assign(static_cast<std::size_t>(s.size()), 0.0);
   double* sumH = sumH_.data();
-  if (particleConduction_)
+  // H = twoMeanK x sqrt(lens area) (LIGGGHTS) or x the real contact radius (Batchelor:
+  // areaFactor_ = (E*_sim / E*_real)^(1/3)); conductanceLiggghts/Batchelor to the bit.
+  auto linkUp = [&](auto conductance) {
     for (std::size_t k = 0; k < nt; ++k) {
-      const NeighborList::Pair& p = pr[touching[k].pair];
-      const auto ma = static_cast<std::size_t>(mat[p.a]), mb = static_cast<std::size_t>(mat[p.b]);
-      // Batchelor: areaFactor_ = (E*_sim / E*_real)^(1/3) gives the real material's contact radius.
-      const double H =
-          liggghts ? thermal::conductanceLiggghts(k_[ma], k_[mb], thermal::overlapLensArea(r[p.a], r[p.b], touching[k].overlap))
-                   : thermal::conductanceBatchelor(k_[ma], k_[mb], touching[k].contactRadius * areaFactor_[ma * nm + mb]);
+      const ContactForces::TouchingPair& c = touching[k];
+      const std::size_t pm = static_cast<std::size_t>(mat[c.a]) * nm + static_cast<std::size_t>(mat[c.b]);
+      const double H = conductance(c, pm);
       if (H == 0) continue;  // no conduction (adding +0 to the sums changes nothing)
-      link[nl++] = {p.a, p.b, H};
-      sumH[p.a] += H;
-      sumH[p.b] += H;
+      link[nl++] = {c.a, c.b, H};
+      sumH[c.a] += H;
+      sumH[c.b] += H;
     }
+  };
+  if (particleConduction_ && liggghts)
+    linkUp([&](const ContactForces::TouchingPair& c, std::size_t pm) {
+      return twoMeanK_[pm] * std::sqrt(thermal::overlapLensArea(r[c.a], r[c.b], c.overlap));
+    });
+  else if (particleConduction_)
+    linkUp([&](const ContactForces::TouchingPair& c, std::size_t pm) {
+      return twoMeanK_[pm] * (c.contactRadius * areaFactor_[pm]);
+    });
   links_.resize(nl);
   const auto& walls = contacts.walls();
   const std::size_t nw = walls.size();

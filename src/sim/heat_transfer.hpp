@@ -185,6 +185,7 @@ class HeatTransfer {
   bool particleConduction_ = true;
   std::vector<double> k_, c_, rho_;  // per material
   std::vector<double> areaFactor_;   // per material pair: (E*_sim / E*_real)^(1/3)
+  std::vector<double> twoMeanK_;     // per material pair: 2 x harmonic mean of k
   FieldId fT_ = -1, fSource_ = -1, fShell_ = -1;
   struct Link {
     int a, b;  // local indices, in the neighbour list's orientation

@@ -68,10 +68,9 @@ TEST(PolydisperseBed, ContactsMatchBruteForceAtEveryStep) {
     // Partners as the force loop sums them (its touching pairs).
     std::map<std::int64_t, std::multiset<std::int64_t>> engine;
     for (const auto& tp : s.contacts()->touching()) {
-      const auto& pr = list.pairs()[static_cast<std::size_t>(tp.pair)];
       if (tp.overlap <= 0) continue;
-      if (pr.a < n) engine[id[pr.a]].insert(id[pr.b]);
-      if (pr.b < n) engine[id[pr.b]].insert(id[pr.a]);
+      if (tp.a < n) engine[id[tp.a]].insert(id[tp.b]);
+      if (tp.b < n) engine[id[tp.b]].insert(id[tp.a]);
     }
     // Brute force over the owned particles (one rank holds them all).
     std::map<std::int64_t, std::multiset<std::int64_t>> brute;
