@@ -61,6 +61,9 @@ PairParams mixPair(const MaterialElastic& a, const MaterialElastic& b, double re
   p.friction = friction;
   p.rollingFriction = rollingFriction;
   p.characteristicVelocity = characteristicVelocity;
+  // gt / gn = sqrt(kt m*) / sqrt(Sn m*) = sqrt(8 G* a / (2 E* a)): one square root per
+  // contact fewer (contact_law_impl.hpp).
+  p.tangentialDampingRatio = std::sqrt(4 * p.Gstar / p.Estar);
   return p;
 }
 

@@ -28,6 +28,7 @@ struct PairParams {
   double friction = 0;       // Coulomb coefficient mu
   double rollingFriction = 0;
   double characteristicVelocity = 1;  // Hooke: kn from the Hertz overlap at this speed
+  double tangentialDampingRatio = 0;  // Hertz: gt / gn = sqrt(kt / Sn) = sqrt(4 G* / E*)
 };
 
 PairParams mixPair(const MaterialElastic& a, const MaterialElastic& b, double restitution,

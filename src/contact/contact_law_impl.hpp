@@ -7,6 +7,7 @@
 //   hertz  normal    Sn = 2 E* a,  F_el = 4/3 E* sqrt(R*) d^{3/2} = 2/3 Sn d,
 //                    gn = -2 sqrt(5/6) beta sqrt(Sn m*) * dampingScale
 //          tangent   kt = 8 G* a,  gt = -2 sqrt(5/6) beta sqrt(kt m*) * dampingScale
+//                    (computed as gn sqrt(4 G* / E*), the same value)
 //   hooke  normal    kn = 16/15 sqrt(R*) E* (15 m* V^2 / (16 sqrt(R*) E*))^{1/5}, V =
 //                    characteristicVelocity (so the maximum overlap at V equals Hertz's),
 //                    gn = sqrt(4 m* kn / (1 + (pi/ln e)^2)) = -2 beta sqrt(m* kn)
@@ -89,7 +90,7 @@ template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
     energy = 0.4 * fel * d;  // 8/15 E* sqrt(R*) d^{5/2}
     gn = damp * std::sqrt(Sn * m);
     kt = 8.0 * p.Gstar * a;
-    gt = damp * std::sqrt(kt * m);
+    gt = gn * p.tangentialDampingRatio;  // = damp sqrt(kt m*), one square root fewer
   } else {
     const double kn = detail::hookeStiffness(p, g.Reff, m);
     fel = kn * d;
@@ -120,7 +121,7 @@ template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
       ft *= fnCap / std::sqrt(ft2);
       // Sliding: the spring keeps exactly the elastic share of the capped force, so it
       // does not wind up beyond the Coulomb limit (LIGGGHTS).
-      xi = kt > 0 ? Vec3(-(ft + gt * vt) / kt) : Vec3::Zero();
+      xi = kt > 0 ? Vec3(-(ft + gt * vt) * (1.0 / kt)) : Vec3::Zero();
     }
     history = xi;
     energy += 0.5 * kt * xi.squaredNorm();

@@ -26,7 +26,8 @@ template <bool kHistory, bool kRolling>
     const double dist = std::sqrt((dx * dx + dy * dy) + dz * dz);
     const double overlap = rsum - dist;
     const bool apartCentres = dist > 0;
-    const double qx = dx / dist, qy = dy / dist, qz = dz / dist;
+    const double inv = 1.0 / dist;
+    const double qx = dx * inv, qy = dy * inv, qz = dz * inv;
     const double nx = apartCentres ? qx : 0.0, ny = apartCentres ? qy : 0.0, nz = apartCentres ? qz : 1.0;
     const double Reff = ra * rb / rsum;
     const double harmonic = b.ma[i] * b.mb[i] / (b.ma[i] + b.mb[i]);
@@ -51,7 +52,7 @@ template <bool kHistory, bool kRolling>
     double energy = 0.4 * fel * overlap;
     const double gn = damp * std::sqrt(Sn * m);
     const double kt = 8.0 * b.Gstar[i] * a;
-    const double gt = damp * std::sqrt(kt * m);
+    const double gt = gn * b.dampRatio[i];
     const double fn = fel - gn * vn;
     const double fnCap = b.mu[i] * std::abs(fn);
 
@@ -78,7 +79,8 @@ template <bool kHistory, bool kRolling>
       const double cx = ftx * c, cy = fty * c, cz = ftz * c;
       // Sliding: the spring keeps the elastic share of the capped force (kt > 0 here
       // unless the overlap is 0, when the spring is dropped).
-      const double sxx = -(cx + gt * vtx) / kt, sxy = -(cy + gt * vty) / kt, sxz = -(cz + gt * vtz) / kt;
+      const double ik = 1.0 / kt;
+      const double sxx = -(cx + gt * vtx) * ik, sxy = -(cy + gt * vty) * ik, sxz = -(cz + gt * vtz) * ik;
       const bool stiff = kt > 0;
       ftx = slide ? cx : ftx;
       fty = slide ? cy : fty;

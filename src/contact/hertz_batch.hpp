@@ -14,15 +14,16 @@
 namespace meltdem::contact {
 
 struct HertzBatch {
-  static constexpr int kLanes = 64;  // 64 lanes x 41 arrays x 8 B = 21 KiB: stays in L1
+  static constexpr int kLanes = 64;  // 64 lanes x 42 arrays x 8 B = 21 KiB: stays in L1
   // Inputs. d = x_a - x_b (periodic shift included); radii; masses; mOverride > 0 replaces
   // m* (a pair with one fixed particle takes the free one's mass).
   alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes];
   alignas(64) double ra[kLanes], rb[kLanes], ma[kLanes], mb[kLanes], mOverride[kLanes];
   alignas(64) double vax[kLanes], vay[kLanes], vaz[kLanes], vbx[kLanes], vby[kLanes], vbz[kLanes];
   alignas(64) double wax[kLanes], way[kLanes], waz[kLanes], wbx[kLanes], wby[kLanes], wbz[kLanes];
-  // Pair parameters: E*, G*, damp = -2 sqrt(5/6) beta dampingScale, mu, rolling friction.
-  alignas(64) double Estar[kLanes], Gstar[kLanes], damp[kLanes], mu[kLanes], muRoll[kLanes];
+  // Pair parameters: E*, G*, damp = -2 sqrt(5/6) beta dampingScale, dampRatio = gt / gn,
+  // mu, rolling friction.
+  alignas(64) double Estar[kLanes], Gstar[kLanes], damp[kLanes], dampRatio[kLanes], mu[kLanes], muRoll[kLanes];
   // Tangential spring: read and written (history model only).
   alignas(64) double hx[kLanes], hy[kLanes], hz[kLanes];
   // Outputs: force on a, torques on a and b, overlap, overlap / smaller radius, contact

@@ -125,6 +125,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
       std::fill_n(bt.Estar, kLanes, pp.Estar);
       std::fill_n(bt.Gstar, kLanes, pp.Gstar);
       std::fill_n(bt.damp, kLanes, contact::hertzDamp(pp));
+      std::fill_n(bt.dampRatio, kLanes, pp.tangentialDampingRatio);
       std::fill_n(bt.mu, kLanes, pp.friction);
       std::fill_n(bt.muRoll, kLanes, pp.rollingFriction);
     }
@@ -172,6 +173,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
           bt.Estar[k] = pp.Estar;
           bt.Gstar[k] = pp.Gstar;
           bt.damp[k] = contact::hertzDamp(pp);
+          bt.dampRatio[k] = pp.tangentialDampingRatio;
           bt.mu[k] = pp.friction;
           bt.muRoll[k] = pp.rollingFriction;
         }
@@ -202,7 +204,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
       const double dist = std::sqrt(r2);
       contact::ContactGeom g;
       g.overlap = rsum - dist;
-      g.n = dist > 0 ? Vec3(d / dist) : Vec3(0, 0, 1);
+      g.n = dist > 0 ? Vec3(d * (1.0 / dist)) : Vec3(0, 0, 1);
       g.Reff = rad[a] * rad[b] / rsum;
       if (fixed[a] && !fixed[b]) g.meff = m[b];
       else if (fixed[b] && !fixed[a]) g.meff = m[a];

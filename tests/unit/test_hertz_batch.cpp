@@ -35,7 +35,7 @@ ContactGeom geometry(const Lane& l) {
   const double dist = std::sqrt(l.d.squaredNorm());
   const double rsum = l.ra + l.rb;
   g.overlap = rsum - dist;
-  g.n = dist > 0 ? Vec3(l.d / dist) : Vec3(0, 0, 1);
+  g.n = dist > 0 ? Vec3(l.d * (1.0 / dist)) : Vec3(0, 0, 1);
   g.Reff = l.ra * l.rb / rsum;
   g.meff = l.mOverride > 0 ? l.mOverride : l.ma * l.mb / (l.ma + l.mb);
   g.armA = l.ra - 0.5 * g.overlap;
@@ -91,7 +91,7 @@ void fill(HertzBatch& b, int k, const Lane& l, const PairParams& p) {
   b.vbx[k] = l.vb.x(); b.vby[k] = l.vb.y(); b.vbz[k] = l.vb.z();
   b.wax[k] = l.wa.x(); b.way[k] = l.wa.y(); b.waz[k] = l.wa.z();
   b.wbx[k] = l.wb.x(); b.wby[k] = l.wb.y(); b.wbz[k] = l.wb.z();
-  b.Estar[k] = p.Estar; b.Gstar[k] = p.Gstar; b.damp[k] = hertzDamp(p);
+  b.Estar[k] = p.Estar; b.Gstar[k] = p.Gstar; b.damp[k] = hertzDamp(p); b.dampRatio[k] = p.tangentialDampingRatio;
   b.mu[k] = p.friction; b.muRoll[k] = p.rollingFriction;
   b.hx[k] = l.hist.x(); b.hy[k] = l.hist.y(); b.hz[k] = l.hist.z();
 }
