@@ -16,6 +16,7 @@
 
 #include "build_info.hpp"
 #include "core/errors.hpp"
+#include "core/allocator_policy.hpp"
 #include "core/interrupt.hpp"
 #include "io/checkpoint.hpp"
 #include "io/deck.hpp"
@@ -142,6 +143,7 @@ extern "C" const char* __asan_default_options() { return "detect_leaks=0"; }
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
+  meltdem::setAllocatorPolicy();  // after MPI_Init (which may set its own), before any particle array
   meltdem::installInterruptHandler();
   CLI::App app{"meltdem: MPI-parallel soft-sphere DEM with heat transfer and particle melting"};
   app.require_subcommand(1);

@@ -52,13 +52,21 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
   const std::size_t np = pairs.size();
   pairHistory_.resize(np, Vec3::Zero());
   pairTouch_.resize(np, 0);
-  if (touching_.size() < np) touching_.resize(np);
   // Raw pointers and local accumulators: the char stores to `touch` may alias anything, so
   // members and vector internals would otherwise be reloaded after each of them.
   const NeighborList::Pair* pr = pairs.data();
   Vec3* hist = pairHistory_.data();
   char* touch = pairTouch_.data();
   TouchingPair* tp = touching_.data();
+  // The touching list grows to the largest touching count seen plus a quarter (about half
+  // the list pairs touch in a settled bed; sizing it to the list cost 24 bytes per pair).
+  auto room = [&](std::size_t used, std::size_t more) {
+    const std::size_t need = used + more;
+    if (touching_.size() >= need) return;
+    touching_.reserve(need + need / 4);
+    touching_.resize(touching_.capacity());
+    tp = touching_.data();
+  };
   std::size_t nt = 0;
   const Vec3* x = store.x();
   const Vec3* sh = store.shift();
@@ -107,6 +115,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     int nb = 0;
     auto flush = [&] {
       contact::hertzBatch(bt, nb, dt, T, R);
+      room(nt, static_cast<std::size_t>(nb));
       for (int k = 0; k < nb; ++k) {
         const auto p = static_cast<std::size_t>(lane[k]);
         const int a = pr[p].a, b = pr[p].b;
@@ -217,6 +226,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
       g.wb = w[b];
       const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
       const contact::ContactResult res = contact::evaluateT<N, T, R>(pp, g, hist[p], dt);
+      room(nt, 1);
       book(p, a, b, res.force, res.torqueA, res.torqueB, g.overlap,
            g.overlap / std::min(rad[a], rad[b]), res.contactRadius, res.elasticEnergy);
     }

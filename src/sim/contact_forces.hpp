@@ -4,7 +4,9 @@
 // every particle-wall contact of the owned particles. The list order (NeighborList) makes
 // each particle's sum run over its partners in canonical order, then its walls in deck
 // order, on any rank count. The loops are instantiated per combination of contact
-// sub-models, so the hot loop never branches on options. Live tangential histories sit
+// sub-models, so the hot loop never branches on options; Hertz pairs are gathered into
+// SIMD batches (contact/hertz_batch.hpp, the scalar law's bits) and booked in list order,
+// as one pair at a time would be. Live tangential histories sit
 // in per-pair arrays beside the list; save()/load() move them to and from the
 // ContactHistoryStore at rebuilds.
 // Walls see only their candidates: the particles within radius + skin of the wall at the
@@ -79,7 +81,7 @@ class ContactForces {
   WallFn wallFn_ = nullptr;
   std::vector<Vec3> pairHistory_;
   std::vector<char> pairTouch_;
-  std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; sized to the list once
+  std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; grows, never shrinks
   std::size_t nTouching_ = 0;
   std::unique_ptr<contact::HertzBatch> batch_;  // SIMD lanes of the Hertz pair loop
   // Per wall k, its candidates [start[k], start[k+1]): owned index, spring, touching, overlap.
