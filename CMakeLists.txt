@@ -28,12 +28,11 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE MELTDEM_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT MELTDEM_GIT_COMMIT)
-  set(MELTDEM_GIT_COMMIT "unknown")
-endif()
+add_custom_target(meltdem_git_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/git_commit.hpp -P ${CMAKE_SOURCE_DIR}/scripts/write_git_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/git_commit.hpp
+  VERBATIM)
 configure_file(src/core/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/build_info.hpp @ONLY)
 
 add_compile_options(-Wall -Wextra -Wshadow)
@@ -56,6 +55,7 @@ if(NOT MELTDEM_THERMAL)
   endif()
 endif()
 add_library(meltdem_lib STATIC ${MELTDEM_SOURCES})
+add_dependencies(meltdem_lib meltdem_git_commit)
 # The SIMD contact law: no FMA contraction (lanes and the scalar law agree to the bit on
 # every ISA), no errno from sqrt and no trapping-math (so it vectorises), OpenMP SIMD
 # pragmas only (no OpenMP runtime).
@@ -72,6 +72,7 @@ target_link_libraries(meltdem_lib PUBLIC MPI::MPI_C Eigen3::Eigen ${HDF5_LIBRARI
 
 add_executable(meltdem apps/meltdem.cpp)
 target_link_libraries(meltdem PRIVATE meltdem_lib CLI11::CLI11)
+add_dependencies(meltdem meltdem_git_commit)
 set_target_properties(meltdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(MELTDEM_BUILD_TESTS)
