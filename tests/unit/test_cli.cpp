@@ -69,6 +69,29 @@ TEST(Cli, VersionNamesMpiAndHdf5) {
   EXPECT_NE(r.output.find("HDF5:"), std::string::npos);
 }
 
+// The commit comes from git, outside the binary: the one HEAD names when the test runs.
+// Built from a checkout, the binary must name it (with "+dirty" for uncommitted changes),
+// so a benchmark log or a checkpoint says which code produced it. A commit made after the
+// last build fails this test until the next build, which is what the test is for.
+TEST(Cli, VersionNamesTheCommitItWasBuiltFrom) {
+  if (std::getenv("MELTDEM_BINARY")) GTEST_SKIP() << "an installed binary: its commit is not this checkout's";
+  const std::string git = "git -C '" + std::string(MELTDEM_SOURCE_DIR) + "' ";
+  Result head;
+  {
+    FILE* p = popen((git + "rev-parse --short=12 HEAD 2>/dev/null").c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    char buf[128];
+    while (std::fgets(buf, sizeof buf, p)) head.output += buf;
+    head.code = pclose(p);
+  }
+  if (head.code != 0 || head.output.size() < 12) GTEST_SKIP() << "not a git checkout";
+  const std::string commit = head.output.substr(0, 12);
+  const Result r = run("version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.output.find("(git " + commit), std::string::npos)
+      << "HEAD is " << commit << "; rebuild if you committed since the last build:\n" << r.output;
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "run ", "check ", "version "}) {
     const Result r = run(std::string(sub) + "--help");
