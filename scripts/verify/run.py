@@ -5,7 +5,9 @@ ladder of resolutions and writes OUT/<case>.csv, OUT/<case>.png and OUT/REPORT.m
   scripts/verify/run.py            the full study (by hand; writes verification/)
   scripts/verify/run.py --quick    reduced ladders, a CI check (writes build/verification-quick/)
 
-Every point is a real run of the binary (serial). The exit code is 1 when any observed order
+Every point is a real run of the binary (serial). An existing OUT/REPORT.md keeps its other
+sections (cases not run this time, studies written by other scripts) in place; the header and
+the overview table describe this run's cases only. The exit code is 1 when any observed order
 of convergence or error breaks its stated expectation (see the cases_*.py files), or a run
 fails; 0 otherwise. Needs Debian's python3-numpy, python3-matplotlib and python3-h5py.
 """
@@ -30,6 +32,7 @@ import cases_melt  # noqa: E402
 import cases_radiation  # noqa: E402
 import meltrun  # noqa: E402
 import report  # noqa: E402
+import report_sections  # noqa: E402
 import study  # noqa: E402
 
 
@@ -153,12 +156,17 @@ def main():
         if not args.keep_runs:
             shutil.rmtree(work, ignore_errors=True)
     elapsed = time.time() - started
-    with open(os.path.join(out, "REPORT.md"), "w") as f:
+    path = os.path.join(out, "REPORT.md")
+    kept = ""
+    if os.path.exists(path):
+        with open(path) as f:
+            kept = f.read()
+    with open(path, "w") as f:
         f.write(header(args, binary, started, (load0, machine()[2]), elapsed, total, failed))
         if failed:
             f.write("\n**Expectations not met:**\n\n" + "".join(f"- {b}\n" for b in failed) + "\n")
-        f.write("\n" + report.summary(results) + "\n")
-        f.write("\n".join(sections))
+        f.write("\n" + report.summary(results) + "\n\n")
+        f.write(report_sections.merge(kept, sections))
     print(f"study: {total} runs in {elapsed:.0f} s on {platform.node()}; wrote {out}/REPORT.md")
     print(f"study: {max(0, checks - (len(failed) - len(run_failures)))} checks passed, {len(failed)} failed")
     return 1 if failed else 0
