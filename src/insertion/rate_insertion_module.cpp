@@ -36,11 +36,14 @@ RateInsertionModule::RateInsertionModule(const cmd::RateInsertion& c, Region reg
   req_.velocitySpread = c.velocitySpread;
 }
 
-double RateInsertionModule::largestRadiusToCome() const {
-  double r = 0;
-  if (!disabled_)
-    for (const InsertTemplate& t : req_.templates) r = std::max(r, t.radius);
-  return r;
+std::vector<Module::ParticleToCome> RateInsertionModule::particlesToCome() const {
+  if (disabled_) return {};
+  // Uniform spread: a half-width per axis; gaussian: three standard deviations cover it.
+  const double spread = cfg_.velocitySpread.stableNorm() * (cfg_.velocityMode == cmd::VelocityMode::Gaussian ? 3.0 : 1.0);
+  const double speed = cfg_.velocity.stableNorm() + (cfg_.velocityMode == cmd::VelocityMode::Constant ? 0.0 : spread);
+  std::vector<ParticleToCome> out;
+  for (const InsertTemplate& t : req_.templates) out.push_back({t.radius, t.material, speed});
+  return out;
 }
 
 void RateInsertionModule::prepareRun(StepContext& ctx) {

@@ -34,7 +34,7 @@ class RateInsertionModule final : public Module {
 
   void prepareRun(StepContext& ctx) override;
   bool addsParticles() const override { return true; }
-  double largestRadiusToCome() const override;
+  std::vector<ParticleToCome> particlesToCome() const override;
   void additions(StepContext& ctx, std::vector<NewParticle>& out) override;
   void initialiseAdded(ParticleStore& s, int i) override {
     if (initialise_) initialise_(s, i);

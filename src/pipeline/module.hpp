@@ -92,10 +92,15 @@ class Module {
   // How far beyond contact + skin the neighbour list must reach for this module's pairs
   // (m, a global value from the largest radius): pairs that interact without touching.
   virtual double listReach(double /*rmax*/) const { return 0; }
-  // The largest radius of the particles this module will add later (m; 0: none): the
-  // default neighbour skin counts them, so a run that starts empty and is charged while it
-  // goes on gets the skin its particles need.
-  virtual double largestRadiusToCome() const { return 0; }
+  // The kinds of particle this module will add later (none: empty): the default neighbour
+  // skin and the time-step checks before step 1 count them, so a run that starts empty and
+  // is charged while it goes on gets the skin and the step its particles need.
+  struct ParticleToCome {
+    double radius = 0;  // m
+    int material = 0;   // index into the material table
+    double speed = 0;   // m/s, the fastest it can enter with
+  };
+  virtual std::vector<ParticleToCome> particlesToCome() const { return {}; }
 
   // Particle life: a particle created on this rank (the module sets its fields), one that
   // leaves through a fixed boundary, and the owned particles this module retires at the end

@@ -39,10 +39,13 @@ void RunGuards::checkTimestep() {
     const Vec3 ext = set.domain->high - set.domain->low;
     fall = std::sqrt(2 * g * std::abs(ext.dot(set.gravity / g)));
   }
+  // Particles still to be charged enter at their own speed, and count as if present.
+  for (const auto& mod : sc_.modules)
+    for (const Module::ParticleToCome& p : mod->particlesToCome()) gv = std::max(gv, p.speed);
   const double vImpact = std::max(2 * gv, fall);
   const ContactTimes times = contactTimes(vImpact, vImpact);
   const double tRay = times.rayleigh, tHertz = times.hertz;
-  if (tRay >= 1e300) return;  // no particles yet
+  if (tRay >= 1e300) return;  // no particles, now or to come
   std::ostringstream m;
   m << "time step " << fmtG(dt) << " s = " << fmtG(dt / tRay, 3) << " x Rayleigh time (" << fmtG(tRay) << " s)";
   if (tHertz < 1e300) m << ", " << fmtG(dt / tHertz, 3) << " x Hertz contact time (" << fmtG(tHertz) << " s at " << fmtG(vImpact, 3) << " m/s)";
@@ -84,6 +87,11 @@ void RunGuards::checkMeltingRemnants(double tRayInserted) {
     const auto& m = mats.materials[static_cast<std::size_t>(s.material()[i])];
     tRay = std::min(tRay, contact::rayleighTime(std::min(rDel, s.radius()[i]), m.density, m.youngsModulus, m.poissonsRatio));
   }
+  for (const auto& mod : sc_.modules)
+    for (const Module::ParticleToCome& p : mod->particlesToCome()) {
+      const auto& m = mats.materials[static_cast<std::size_t>(p.material)];
+      tRay = std::min(tRay, contact::rayleighTime(std::min(rDel, p.radius), m.density, m.youngsModulus, m.poissonsRatio));
+    }
   double g = 1e300;
   MPI_Allreduce(&tRay, &g, 1, MPI_DOUBLE, MPI_MIN, sc_.mpi);
   if (g >= 1e300) return;
@@ -118,6 +126,17 @@ RunGuards::ContactTimes RunGuards::contactTimes(double vPair, double vWall) cons
       for (const auto& w : sc_.settings.walls)
         t.hertz = std::min(t.hertz, contact::hertzContactTime(mass, r, mats.wallPair(mi, w->material()).Estar, vWall));
   }
+  // The kinds still to be charged, on every rank alike (each rank runs the same modules).
+  for (const auto& mod : sc_.modules)
+    for (const Module::ParticleToCome& p : mod->particlesToCome()) {
+      const auto& m = mats.materials[static_cast<std::size_t>(p.material)];
+      const double mass = 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius * m.density;
+      t.rayleigh = std::min(t.rayleigh, contact::rayleighTime(p.radius, m.density, m.youngsModulus, m.poissonsRatio));
+      if (vPair > 0) t.hertz = std::min(t.hertz, contact::hertzContactTime(0.5 * mass, 0.5 * p.radius, mats.particlePair(p.material, p.material).Estar, vPair));
+      if (vWall > 0)
+        for (const auto& w : sc_.settings.walls)
+          t.hertz = std::min(t.hertz, contact::hertzContactTime(mass, p.radius, mats.wallPair(p.material, w->material()).Estar, vWall));
+    }
   double buf[2] = {t.rayleigh, t.hertz}, g[2];
   MPI_Allreduce(buf, g, 2, MPI_DOUBLE, MPI_MIN, sc_.mpi);
   return {g[0], g[1]};

@@ -17,7 +17,7 @@ class RunGuards {
   explicit RunGuards(Scene& scene) : sc_(scene) {}
 
   // Before the steps of a simulate: the time step against the Rayleigh time of the particles
-  // present and the Hertz contact time at the highest foreseeable speed (InputError at the
+  // present and still to be charged, and the Hertz contact time at the highest foreseeable speed (InputError at the
   // simulation_timestep line above 1, warnings above the check_timestep fractions).
   void checkTimestep();
   // With the global maximum overlap ratio of the force evaluation at `step`: warns once per

@@ -40,7 +40,8 @@ void StepLoop::prepareRun(const SourceLoc& loc) {
   // coordinates wrap): melting radii must not change it between simulate commands. Its
   // default is half the largest radius, of the particles present or still to be charged.
   double rmax = sc_.maxRadius();
-  for (const auto& m : sc_.modules) rmax = std::max(rmax, m->largestRadiusToCome());
+  for (const auto& m : sc_.modules)
+    for (const Module::ParticleToCome& p : m->particlesToCome()) rmax = std::max(rmax, p.radius);
   if (set.skin) sc_.skinUsed = *set.skin;
   else if (sc_.skinUsed <= 0) sc_.skinUsed = rmax > 0 ? 0.5 * rmax : 1e-3;
   checkSkinFits(rmax);

@@ -129,3 +129,35 @@ TEST(StiffContacts, StepAboveHertzTimeRefusedBeforeStep1) {
   ASSERT_GT(dt, tHertz);
   testsupport::expectRefused(deck(dt, 2e4, 1e-6), {"test.in:10:1", "Hertz contact time", "soften youngsModulus"});
 }
+
+// A scene that starts empty and is charged later (rate insertion from t = 1 s): the time
+// step is checked against the particles to come, before step 1, not when they arrive.
+// The same deck at a tenth of the Rayleigh time runs (the check is on their Rayleigh time).
+namespace {
+std::string chargedLaterDeck(double dt) {
+  std::ostringstream d;
+  d.precision(17);
+  d << "simulation_domain low (-0.001,-0.001,-0.0001) high (0.001,0.001,0.0004)\n"
+       "boundary_conditions x fixed y fixed z fixed\n"
+       "materials {steel}\n"
+       "material_properties steel density "
+    << kRho << " youngsModulus " << kE << " poissonsRatio " << kNu
+    << " coefficientRestitution 1 coefficientFriction 0.3\n"
+       "particle_template id ball material steel radius "
+    << kR << "\n"
+       "region id top type block low (-0.0008,-0.0008,0.0001) high (0.0008,0.0008,0.0003)\n"
+       "particle_distribution id d templates {ball} fractions {1}\n"
+       "insertion mode rate_in_region id charge region top particle_distribution d particle_rate 10 "
+       "insert_every_time 0.5 start_time 1\n"
+    << "simulation_timestep " << dt << "\n"
+    << "simulate steps 20\n";
+  return d.str();
+}
+}  // namespace
+
+TEST(StiffContacts, StepAboveRayleighTimeOfParticlesToComeRefusedBeforeStep1) {
+  testsupport::expectRefused(chargedLaterDeck(2 * rayleigh()), {"test.in:9:1", "Rayleigh time", "use a time step below"});
+  bool stepped = false;
+  testsupport::runDeck(chargedLaterDeck(0.1 * rayleigh()), [&](const Simulation&) { stepped = true; });
+  EXPECT_TRUE(stepped);
+}
