@@ -150,7 +150,7 @@ std::string chargedLaterDeck(double dt) {
        "insertion mode rate_in_region id charge region top particle_distribution d particle_rate 10 "
        "insert_every_time 0.5 start_time 1\n"
     << "simulation_timestep " << dt << "\n"
-    << "simulate steps 20\n";
+    << "simulate time_steps 20\n";
   return d.str();
 }
 }  // namespace
