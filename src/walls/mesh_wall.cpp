@@ -40,9 +40,10 @@ void MeshWall::pick(int n, const Vec3* x, const double* rad, double margin, doub
   }
   const bool moving = motion_.moves();
   const MeshPose pose = poseAt(motion_, time);
+  std::vector<int> tris;
   for (int i = 0; i < n; ++i) {
     const Vec3 xb = moving ? pose.toBody(x[i]) : x[i];
-    const std::vector<int> tris = bins_.query(mesh_, xb, rad[i] + margin);
+    bins_.query(mesh_, xb, rad[i] + margin, tris);
     if (tris.empty()) continue;
     cand.push_back(i);
     cache.items.insert(cache.items.end(), tris.begin(), tris.end());
@@ -67,7 +68,7 @@ void MeshWall::contacts(std::span<const int> cand, const Vec3* x, const double* 
     if (cache.valid) {
       tris = {cache.items.data() + cache.start[s], cache.items.data() + cache.start[s + 1]};
     } else {
-      searched = bins_.query(mesh_, xb, r);
+      bins_.query(mesh_, xb, r, searched);
       tris = searched;
     }
     // Most cached triangles are a skin away: test them before sphereMeshContacts allocates.

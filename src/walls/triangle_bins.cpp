@@ -48,6 +48,16 @@ TriangleBins::TriangleBins(const TriangleMesh& mesh, double cellSize) : h_(cellS
     hi = hi.cwiseMax(v);
   }
   origin_ = lo;
+  // Rounding in the exact distance and in the bounds is a few ulps of the coordinates.
+  slack_ = 1e-9 * (lo.cwiseAbs().cwiseMax(hi.cwiseAbs()).maxCoeff() + h_);
+  bounds_.reserve(mesh.triangles.size());
+  for (const auto& tri : mesh.triangles) {
+    const Vec3 &A = mesh.vertices[tri[0]], &B = mesh.vertices[tri[1]], &C = mesh.vertices[tri[2]];
+    const Vec3 n = (B - A).cross(C - A);
+    const double len = n.norm();
+    const Vec3 u = len > 0 ? Vec3(n / len) : Vec3::Zero();
+    bounds_.push_back({A.cwiseMin(B).cwiseMin(C), A.cwiseMax(B).cwiseMax(C), u, u.dot(A)});
+  }
   constexpr std::int64_t kMaxDim = std::int64_t(1) << 21;
   for (int k = 0; k < 3; ++k) {
     const double cells = std::floor((hi[k] - lo[k]) / h_) + 1;
@@ -129,26 +139,49 @@ TriangleBins::TriangleBins(const TriangleMesh& mesh, double cellSize) : h_(cellS
   offsets_.push_back(int(pairs.size()));
 }
 
+bool TriangleBins::farFrom(const Bound& b, const Vec3& p, double reach) {
+  double d2 = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::max({b.lo[k] - p[k], 0.0, p[k] - b.hi[k]});
+    d2 += e * e;
+  }
+  return d2 > reach * reach || std::abs(b.n.dot(p) - b.offset) > reach;
+}
+
 std::vector<int> TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff) const {
   std::vector<int> found;
-  if (keys_.empty() || !(cutoff >= 0)) return found;
+  query(mesh, p, cutoff, found);
+  return found;
+}
+
+void TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& found) const {
+  found.clear();
+  if (keys_.empty() || !(cutoff >= 0)) return;
   std::int64_t i0[3], i1[3];
   for (int k = 0; k < 3; ++k) {
     const double lo = std::floor((p[k] - cutoff - origin_[k]) / h_);
     const double hi = std::floor((p[k] + cutoff - origin_[k]) / h_);
-    if (hi < 0 || lo > double(dims_[k] - 1)) return found;
+    if (hi < 0 || lo > double(dims_[k] - 1)) return;
     i0[k] = std::int64_t(std::max(lo, 0.0));
     i1[k] = std::int64_t(std::min(hi, double(dims_[k] - 1)));
   }
+  // The cheap rejection's reach: the cutoff widened so rounding in either test cannot make
+  // it drop a triangle the exact test below would keep.
+  const double reach = cutoff * (1 + 1e-9) + slack_;
+  // The cells of one x row have consecutive keys: one search per row, then a walk.
   for (std::int64_t iz = i0[2]; iz <= i1[2]; ++iz)
-    for (std::int64_t iy = i0[1]; iy <= i1[1]; ++iy)
-      for (std::int64_t ix = i0[0]; ix <= i1[0]; ++ix) {
-        const auto key = std::uint64_t(ix + dims_[0] * (iy + dims_[1] * iz));
-        const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
-        if (it == keys_.end() || *it != key) continue;
+    for (std::int64_t iy = i0[1]; iy <= i1[1]; ++iy) {
+      const auto row = std::uint64_t(dims_[0] * (iy + dims_[1] * iz));
+      const std::uint64_t last = row + std::uint64_t(i1[0]);
+      for (auto it = std::lower_bound(keys_.begin(), keys_.end(), row + std::uint64_t(i0[0]));
+           it != keys_.end() && *it <= last; ++it) {
         const auto c = std::size_t(it - keys_.begin());
-        found.insert(found.end(), tris_.begin() + offsets_[c], tris_.begin() + offsets_[c + 1]);
+        for (int j = offsets_[c]; j < offsets_[c + 1]; ++j) {
+          const int t = tris_[std::size_t(j)];
+          if (!farFrom(bounds_[std::size_t(t)], p, reach)) found.push_back(t);
+        }
       }
+    }
   std::sort(found.begin(), found.end());
   found.erase(std::unique(found.begin(), found.end()), found.end());
   const double c2 = cutoff * cutoff;
@@ -158,7 +191,6 @@ std::vector<int> TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, do
                                   mesh.vertices[tri[2]])
                .sqDist > c2;
   });
-  return found;
 }
 
 }  // namespace meltdem

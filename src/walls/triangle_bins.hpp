@@ -5,10 +5,14 @@
 // separating-axis test, box slightly enlarged so rounding never loses a cell), not in every
 // cell of its bounding box: a large tilted triangle would fill a cube of cells otherwise.
 // Only occupied cells are stored (sorted keys), so memory follows the surface area,
-// about area / cellSize^2 entries. query() returns exactly the triangles within `cutoff`
-// of the point (closest-point distance <= cutoff), ascending: pass them to
-// sphereMeshContacts with cutoff >= radius. Any cellSize is correct; one near the cutoff is
-// fastest. Pure: no MPI, the mesh is passed to each call and must be the one binned.
+// about area / cellSize^2 entries, plus 80 bytes per triangle for its bounds. query()
+// returns exactly the triangles within `cutoff` of the point (closest-point distance <=
+// cutoff), ascending: pass them to sphereMeshContacts with cutoff >= radius. Before the
+// exact closest point, a triangle is rejected when its bounding box or its plane is farther
+// than cutoff; both bounds are widened by a rounding slack, so the rejection never drops a
+// triangle the exact test keeps and the result is the exact test's alone. Any cellSize is
+// correct; one near the cutoff is fastest. Pure: no MPI, the mesh is passed to each call and
+// must be the one binned.
 #include <cstdint>
 #include <vector>
 
@@ -25,18 +29,30 @@ class TriangleBins {
   TriangleBins(const TriangleMesh& mesh, double cellSize);
 
   std::vector<int> query(const TriangleMesh& mesh, const Vec3& p, double cutoff) const;
+  // The same into `out` (cleared first), so a caller querying many points reuses one buffer.
+  void query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& out) const;
 
   double cellSize() const { return h_; }
   std::size_t occupiedCells() const { return keys_.size(); }
   std::size_t entries() const { return tris_.size(); }
 
  private:
+  // A triangle's axis-aligned box and unit normal n with offset n.a (n = 0: degenerate,
+  // its plane never rejects).
+  struct Bound {
+    Vec3 lo, hi, n;
+    double offset;
+  };
+  static bool farFrom(const Bound& b, const Vec3& p, double reach);
+
   Vec3 origin_ = Vec3::Zero();
   double h_ = 0;
+  double slack_ = 0;  // rounding allowance of the cheap rejection, a length
   std::int64_t dims_[3] = {0, 0, 0};
   std::vector<std::uint64_t> keys_;  // ascending cell keys ix + nx (iy + ny iz)
   std::vector<int> offsets_;         // keys_.size() + 1 offsets into tris_
   std::vector<int> tris_;            // ascending within a cell
+  std::vector<Bound> bounds_;        // per triangle
 };
 
 }  // namespace meltdem

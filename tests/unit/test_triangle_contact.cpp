@@ -471,3 +471,37 @@ TEST(TriangleBins, MatchesBruteForce) {
   const TriangleBins fine(meshes[0], 0.02);
   EXPECT_LT(fine.occupiedCells(), 20000u);
 }
+
+// The cheap box and plane rejection in front of the exact distance must never drop a
+// triangle the exact test keeps: cutoffs set to a triangle's own computed distance (and one
+// ulp either side), at points right above faces (where the plane and an axis-aligned box are
+// as close as the triangle), beside edges, and on a mesh far from the origin (larger
+// rounding). The expectation is equality with brute force, so there is no tolerance.
+TEST(TriangleBins, KeepsTrianglesAtExactlyTheCutoff) {
+  Rng rng(33);
+  std::vector<TriangleMesh> meshes;
+  meshes.push_back(box(Vec3(-1, -0.5, 0), Vec3(1, 0.5, 2)));
+  {
+    TriangleMesh p = plane(20, 10, 2.0, 1.0);
+    transform(p, Eigen::AngleAxisd(0.7, Vec3(1, -2, 1).normalized()).toRotationMatrix(), Vec3(0.2, 0.1, -0.3));
+    meshes.push_back(p);
+  }
+  {
+    TriangleMesh far = box(Vec3(-1, -0.5, 0), Vec3(1, 0.5, 2));
+    transform(far, Eigen::AngleAxisd(0.3, Vec3(0, 0, 1)).toRotationMatrix(), Vec3(1e3, -2e3, 5e2));
+    meshes.push_back(far);
+  }
+  for (const TriangleMesh& m : meshes) {
+    const TriangleBins bins(m, 0.05);
+    for (int q = 0; q < 400; ++q) {
+      const auto& tri = m.triangles[rng.next() % m.triangles.size()];
+      const Vec3 &a = m.vertices[tri[0]], &b = m.vertices[tri[1]], &c = m.vertices[tri[2]];
+      const Vec3 n = (b - a).cross(c - a).normalized();
+      const double u = rng.uniform(-0.2, 1.0), v = rng.uniform(-0.2, 1.0 - u);  // some beside an edge
+      const Vec3 p = a + u * (b - a) + v * (c - a) + rng.uniform(-0.1, 0.1) * n;
+      const double d = std::sqrt(closestPointOnTriangle(p, a, b, c).sqDist);
+      for (double cutoff : {d, std::nextafter(d, 0.0), std::nextafter(d, 1.0)})
+        EXPECT_EQ(bins.query(m, p, cutoff), bruteWithin(m, p, cutoff)) << "p " << p.transpose() << " cutoff " << cutoff;
+    }
+  }
+}
