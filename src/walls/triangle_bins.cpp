@@ -56,7 +56,9 @@ TriangleBins::TriangleBins(const TriangleMesh& mesh, double cellSize) : h_(cellS
     const Vec3 n = (B - A).cross(C - A);
     const double len = n.norm();
     const Vec3 u = len > 0 ? Vec3(n / len) : Vec3::Zero();
-    bounds_.push_back({A.cwiseMin(B).cwiseMin(C), A.cwiseMax(B).cwiseMax(C), u, u.dot(A)});
+    const double oa = u.dot(A), ob = u.dot(B), oc = u.dot(C);
+    bounds_.push_back({A.cwiseMin(B).cwiseMin(C), A.cwiseMax(B).cwiseMax(C), u, std::min({oa, ob, oc}),
+                       std::max({oa, ob, oc})});
   }
   constexpr std::int64_t kMaxDim = std::int64_t(1) << 21;
   for (int k = 0; k < 3; ++k) {
@@ -145,7 +147,8 @@ bool TriangleBins::farFrom(const Bound& b, const Vec3& p, double reach) {
     const double e = std::max({b.lo[k] - p[k], 0.0, p[k] - b.hi[k]});
     d2 += e * e;
   }
-  return d2 > reach * reach || std::abs(b.n.dot(p) - b.offset) > reach;
+  const double s = b.n.dot(p);
+  return d2 > reach * reach || s < b.omin - reach || s > b.omax + reach;
 }
 
 std::vector<int> TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff) const {

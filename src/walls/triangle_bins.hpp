@@ -5,11 +5,11 @@
 // separating-axis test, box slightly enlarged so rounding never loses a cell), not in every
 // cell of its bounding box: a large tilted triangle would fill a cube of cells otherwise.
 // Only occupied cells are stored (sorted keys), so memory follows the surface area,
-// about area / cellSize^2 entries, plus 80 bytes per triangle for its bounds. query()
+// about area / cellSize^2 entries, plus 88 bytes per triangle for its bounds. query()
 // returns exactly the triangles within `cutoff` of the point (closest-point distance <=
 // cutoff), ascending: pass them to sphereMeshContacts with cutoff >= radius. Before the
-// exact closest point, a triangle is rejected when its bounding box or its plane is farther
-// than cutoff; both bounds are widened by a rounding slack, so the rejection never drops a
+// exact closest point, a triangle is rejected when its bounding box or its plane's slab is
+// farther than cutoff; both bounds are widened by a rounding slack, so the rejection never drops a
 // triangle the exact test keeps and the result is the exact test's alone. Any cellSize is
 // correct; one near the cutoff is fastest. Pure: no MPI, the mesh is passed to each call and
 // must be the one binned.
@@ -37,11 +37,12 @@ class TriangleBins {
   std::size_t entries() const { return tris_.size(); }
 
  private:
-  // A triangle's axis-aligned box and unit normal n with offset n.a (n = 0: degenerate,
-  // its plane never rejects).
+  // A triangle's axis-aligned box, and the slab [omin, omax] of n.x over its vertices along
+  // its unit normal n: the slab holds the triangle whatever the rounding in n, so a sliver
+  // with an inexact normal is still never rejected wrongly (n = 0: degenerate, no slab test).
   struct Bound {
     Vec3 lo, hi, n;
-    double offset;
+    double omin, omax;
   };
   static bool farFrom(const Bound& b, const Vec3& p, double reach);
 

@@ -475,8 +475,8 @@ TEST(TriangleBins, MatchesBruteForce) {
 // The cheap box and plane rejection in front of the exact distance must never drop a
 // triangle the exact test keeps: cutoffs set to a triangle's own computed distance (and one
 // ulp either side), at points right above faces (where the plane and an axis-aligned box are
-// as close as the triangle), beside edges, and on a mesh far from the origin (larger
-// rounding). The expectation is equality with brute force, so there is no tolerance.
+// as close as the triangle), beside edges, on a mesh far from the origin (larger
+// rounding) and on slivers (an inexact normal). The expectation is equality with brute force, so there is no tolerance.
 TEST(TriangleBins, KeepsTrianglesAtExactlyTheCutoff) {
   Rng rng(33);
   std::vector<TriangleMesh> meshes;
@@ -490,6 +490,20 @@ TEST(TriangleBins, KeepsTrianglesAtExactlyTheCutoff) {
     TriangleMesh far = box(Vec3(-1, -0.5, 0), Vec3(1, 0.5, 2));
     transform(far, Eigen::AngleAxisd(0.3, Vec3(0, 0, 1)).toRotationMatrix(), Vec3(1e3, -2e3, 5e2));
     meshes.push_back(far);
+  }
+  {
+    // Slivers: the apex 1e-7 to 1e-11 of the length off the base, so the normal is inexact.
+    TriangleMesh s;
+    for (int t = 0; t < 60; ++t) {
+      const Vec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const Vec3 e = 0.3 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const Vec3 off = e.cross(Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))).normalized();
+      s.vertices.push_back(a);
+      s.vertices.push_back(a + e);
+      s.vertices.push_back(a + rng.uniform(0.1, 0.9) * e + std::pow(10.0, rng.uniform(-11, -7)) * e.norm() * off);
+      s.triangles.push_back({3 * t, 3 * t + 1, 3 * t + 2});
+    }
+    meshes.push_back(s);
   }
   for (const TriangleMesh& m : meshes) {
     const TriangleBins bins(m, 0.05);
