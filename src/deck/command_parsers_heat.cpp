@@ -26,7 +26,8 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
           {"enable_radiation", 1, "yes|no"},
           {"emissivity", 1, "a number in [0, 1]"},
           {"max_relative_radius", 1, "a number >= 2 (centre distance / mean radius)"},
-          {"surroundings_temperature", 1, "a temperature >= 0 (K)"}});
+          {"surroundings_temperature", 1, "a temperature >= 0 (K)"},
+          {"radiation_interval", 1, "an integer in [1, 1000000] (steps)"}});
   cmd::EnableHeatTransfer h;
   h.loc = a.cmdLoc();
   if constexpr (!kThermal)
@@ -89,13 +90,17 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
   }
   if (auto y = a.yesNo("enable_radiation")) h.radiation = *y;
   if (!h.radiation) {
-    for (const char* k : {"emissivity", "max_relative_radius", "surroundings_temperature"})
+    for (const char* k : {"emissivity", "max_relative_radius", "surroundings_temperature", "radiation_interval"})
       a.notApplicable(k, "enable_radiation no", "add 'enable_radiation yes' to radiate");
   } else {
     h.emissivity = a.number("emissivity", Range{0, 1, false, false, "in [0, 1]", {}});
     // Touching spheres are 2 mean radii apart: a smaller value would exclude every pair.
     if (auto r = a.number("max_relative_radius", Range{2, 1e3, false, false, "in [2, 1000]", {}})) h.maxRelativeRadius = *r;
     h.surroundingsTemperature = a.number("surroundings_temperature", nonNegative());
+    if (auto k = a.integer("radiation_interval", 1, 1'000'000)) {
+      h.radiationInterval = static_cast<int>(*k);
+      h.radiationIntervalLoc = a.at(*a.value("radiation_interval"));
+    }
   }
   if (!c.heat) c.heat = h.loc;
   c.out.emplace_back(std::move(h));

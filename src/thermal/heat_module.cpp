@@ -11,6 +11,7 @@
 #include "core/format.hpp"
 #include "parallel/fail_everywhere.hpp"
 #include "thermal/convection.hpp"
+#include "thermal/radiation_interval.hpp"
 #include "thermal/uniform_model.hpp"
 
 namespace meltdem::thermal {
@@ -121,6 +122,7 @@ void HeatModule::particleLeaving(const ParticleStore& s, int i) {
   // A particle that leaves through a fixed boundary takes its heat and mass out of the run.
   books_.reference -= particleEnergy(s, i);
   if (phase_) phase_->bookLeaving(s, i);
+  gone_ = true;
 }
 
 double HeatModule::convectionHA(const ParticleStore& s, int i) const {
@@ -148,7 +150,7 @@ void HeatModule::prepareRun(StepContext& ctx) {
   if (radiation_) checkRadiationStep(ctx.store, ctx.comm.mpi(), ctx.dt);
 }
 
-void HeatModule::checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt) const {
+void HeatModule::checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt) {
   // The stiffest radiative exchange the run can meet: a particle whose whole view is at the
   // hottest temperature in the scene, 4 sigma eps A T^3 against its (outer) capacity. The
   // sub-cycling follows the actual limit step by step; a step beyond the sub-step cap is
@@ -175,10 +177,26 @@ void HeatModule::checkRadiationStep(const ParticleStore& s, MPI_Comm comm, doubl
                          " sub-steps",
                      "reduce simulation_timestep below " + fmtG(kMaxSubSteps * 0.5 * g) +
                          " s, use fewer shells (the outer cell holds the radiated heat), or lower the emissivity");
+  // The interval: the deck's, refused when holding would be unstable at that temperature;
+  // else chosen once, at the first run (a resumed run keeps the saved one), from g = the
+  // shortest radiative time scale.
+  if (cfg_.radiationInterval) {
+    radInterval_ = *cfg_.radiationInterval;
+    if (g < kInf && !radiationIntervalStable(radInterval_, dt, g))
+      throw InputError(cfg_.radiationIntervalLoc,
+                       "radiation_interval " + std::to_string(radInterval_) + " holds the radiative rates for " +
+                           fmtG(radInterval_ * dt) + " s, more than half the radiative time scale " + fmtG(g) +
+                           " s at " + fmtG(gT) + " K, where holding them is unstable",
+                       "use radiation_interval " + std::to_string(std::max(1, static_cast<int>(0.5 * g / dt))) +
+                           " or less, or leave it out (the default follows the time scale)");
+  } else if (!intervalChosen_) {
+    radInterval_ = g < kInf ? defaultRadiationInterval(dt, g) : 1;
+  }
+  intervalChosen_ = true;
 }
 
 void HeatModule::initialForces(StepContext& ctx) {
-  updateConductances(ctx.store, ctx.comm, ctx.list);
+  updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.dt, true);
   const double lim = lastLimit_, dt = ctx.dt;
   // The count is a double until it is known to fit: ceil(dt / (lim/2)) of a conductivity of
   // 1e17 W/(m K) is beyond any int. lastLimit_ is global, so every rank refuses together.
@@ -199,7 +217,9 @@ void HeatModule::initialForces(StepContext& ctx) {
                                  : ""));
   else
     ctx.log.info("thermal time-step limit: none yet (no conducting contacts)");
-  if (radiation_) {
+  if (radiation_ && radInterval_ > 1)
+    ctx.log.info("radiation: rates held over " + std::to_string(radInterval_) + " steps (radiation_interval)");
+  if (radiation_ && !holding_) {
     // Inside a bed the neighbours should fill the view; a large share left to the
     // surroundings there means the cutoff is too short (max_relative_radius).
     const ParticleStore& s = ctx.store;
@@ -222,7 +242,7 @@ void HeatModule::initialForces(StepContext& ctx) {
 
 void HeatModule::afterContacts(StepContext& ctx) {
   const int subBefore = lastSubSteps_;
-  updateConductances(ctx.store, ctx.comm, ctx.list);
+  updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.dt, false);
   integrate(ctx.store, ctx.comm, ctx.dt);
   const ParticleStore& s = ctx.store;
   std::string msg;
@@ -239,10 +259,23 @@ void HeatModule::afterContacts(StepContext& ctx) {
                  " times per step (thermal limit " + fmtG(lastLimit_) + " s)");
 }
 
-void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list) {
+void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step, double dt,
+                                    bool runStart) {
   network_.build(s, contacts_.forces());
   const int n = s.nOwned();
+  bool evaluate = false;
   if (radiation_) {
+    // A particle gone since the rates were held (it left the box or melted away) would
+    // leave its partners' held share of their exchange unbalanced: evaluate again.
+    if (holding_ && !runStart) {
+      const int mine = gone_ ? 1 : 0;
+      int any = 0;
+      MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm.mpi());
+      if (any) holding_ = false;
+    }
+    evaluate = runStart ? !holding_ : evaluatesRadiation(step, radInterval_, holding_);
+  }
+  if (evaluate) {
     // Under a liquid's level a surface does not radiate: the liquid around it is opaque.
     const bool immersed = surroundings_ && surroundings_->active();
     if (immersed) {
@@ -259,16 +292,34 @@ void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const Neighbor
     radiation_->heatRates(s, s.col<double>(fT_), radQ_.data(), radLost_.data(), radG_.data());
     radFresh_ = true;
   }
-  // Explicit limit of this step's conductance network; half of it keeps the decay monotone.
+  // Explicit limits of this step's network: with the radiation evaluated now, without it,
+  // and of radiation alone (for holding it); half of a limit keeps the decay monotone.
   const std::vector<double>& sumH = network_.sumH();
-  double limit = kInf;
+  double limit[3] = {kInf, kInf, kInf};
   for (int i = 0; i < n; ++i) {
-    const double h = sumH[static_cast<std::size_t>(i)] + (radiation_ ? radG_[static_cast<std::size_t>(i)] : 0.0);
-    if (h > 0) limit = std::min(limit, outerCapacity(s, i) / h);
+    const double c = outerCapacity(s, i), hc = sumH[static_cast<std::size_t>(i)];
+    const double hr = evaluate ? radG_[static_cast<std::size_t>(i)] : 0.0;
+    if (hc + hr > 0) limit[0] = std::min(limit[0], c / (hc + hr));
+    if (hc > 0) limit[1] = std::min(limit[1], c / hc);
+    if (hr > 0) limit[2] = std::min(limit[2], c / hr);
   }
-  double glimit = kInf;
-  MPI_Allreduce(&limit, &glimit, 1, MPI_DOUBLE, MPI_MIN, comm.mpi());
-  lastLimit_ = glimit;
+  double glimit[3];
+  MPI_Allreduce(limit, glimit, 3, MPI_DOUBLE, MPI_MIN, comm.mpi());
+  lastLimit_ = glimit[0];
+  if (evaluate && !runStart) {
+    // Held over the interval while that is stable; else evaluated every (sub-)step.
+    holding_ = radInterval_ > 1 && radiationIntervalStable(radInterval_, dt, glimit[2]);
+    gone_ = false;
+    if (holding_) {
+      double* held = s.col<double>(fRadHeld_);
+      for (int i = 0; i < n; ++i) {
+        held[2 * static_cast<std::size_t>(i)] = radQ_[static_cast<std::size_t>(i)];
+        held[2 * static_cast<std::size_t>(i) + 1] = radLost_[static_cast<std::size_t>(i)];
+      }
+    }
+  }
+  // Held rates are a fixed source of the sub-steps: only conduction limits them.
+  if (holding_) lastLimit_ = glimit[1];
 }
 
 void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
@@ -283,13 +334,23 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
   const std::vector<FieldId> tField{fT_};
   double* T = s.col<double>(fT_);
   if (surroundings_) surroundings_->beginStep(s);
+  if (holding_) {
+    // The held rates, for every sub-step of this step.
+    const double* held = s.col<double>(fRadHeld_);
+    radQ_.resize(static_cast<std::size_t>(n));
+    radLost_.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      radQ_[static_cast<std::size_t>(i)] = held[2 * static_cast<std::size_t>(i)];
+      radLost_[static_cast<std::size_t>(i)] = held[2 * static_cast<std::size_t>(i) + 1];
+    }
+  }
   for (int sub = 0; sub < nsub; ++sub) {
     if (sub > 0) comm.updateGhosts(s, tField);
     network_.heatRates(s, s.col<double>(fT_), s.col<double>(fSource_));
     const std::vector<double>& qAll = network_.q();
     const std::vector<double>& ext = network_.external();
     T = s.col<double>(fT_);
-    if (radiation_ && !radFresh_) {
+    if (radiation_ && !holding_ && !radFresh_) {
       radQ_.assign(static_cast<std::size_t>(s.size()), 0.0);
       radLost_.resize(static_cast<std::size_t>(n));
       radiation_->heatRates(s, T, radQ_.data(), radLost_.data());
@@ -348,6 +409,10 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
   }
   // Remnants below the threshold join the liquid of their cells (before the cells' exchange).
   if (phase_) phase_->selectRemovals(s);
+  // A remnant selected for removal (the rule selectRemovals applies) ends the held rates.
+  if (phase_ && holding_)
+    for (int i = 0; i < n; ++i)
+      if (s.mass()[i] <= 0 || phase_->exemptFromPlausibility(s, i)) gone_ = true;
   // Solidification from the cells and the exact exchange of this step's cell contributions.
   if (surroundings_) surroundings_->endStep(s, comm);
   if (phase_ && shell() && phase_->solidifies()) phase_->settleFreezing(s);
@@ -512,7 +577,15 @@ void HeatModule::save(const ParticleStore& s, MPI_Comm comm, SavedState& st) con
   }
   st.reals["heat_in"] = {b.heatIn};
   st.reals["heat_reference"] = {b.reference};
-  if (radiation_) st.reals["radiated"] = {b.radiated};
+  if (radiation_) {
+    st.reals["radiated"] = {b.radiated};
+    // The interval and whether its rates are held (they are, in the particles' field),
+    // unless a particle went since they were evaluated.
+    const int mine = gone_ ? 1 : 0;
+    int any = 0;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm);
+    st.ints["radiation_interval"] = {radInterval_, holding_ && !any ? 1 : 0};
+  }
   if (phase_) {
     st.reals["molten_mass"] = {b.moltenMass};
     st.reals["removed_mass"] = {b.removedMass};
@@ -535,6 +608,11 @@ std::vector<ExactBook*> HeatModule::exactBooks() {
 }
 
 void HeatModule::load(const SavedState& st, int rank, const SourceLoc&) {
+  if (const auto ri = st.ints.find("radiation_interval"); radiation_ && ri != st.ints.end() && ri->second.size() == 2) {
+    radInterval_ = static_cast<int>(std::max<std::int64_t>(1, ri->second[0]));
+    holding_ = ri->second[1] != 0;
+    intervalChosen_ = true;
+  }
   const auto exact = st.ints.find("books_exact");
   const std::vector<ExactBook*> own = exactBooks();
   // A file from before the wall_heat and convected books holds the first kReportBooks fewer:

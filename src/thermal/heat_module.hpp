@@ -43,8 +43,17 @@ class HeatModule final : public Module {
   // The modules that join the heat update (each set once, at set-up).
   void setPhaseChange(PhaseChange* p) { phase_ = p; }
   void setSurroundings(Surroundings* s) { surroundings_ = s; }
-  // Radiation (enable_radiation yes): its network joins every (sub-)step's heat rates.
-  void setRadiation(RadiationNetwork* r) { radiation_ = r; }
+  // Radiation (enable_radiation yes): its network joins the heat rates, every (sub-)step or
+  // held over the radiation interval (radiation_interval.hpp) in held, a per-particle field
+  // of 2 doubles (the rate into the particle and what it sends to walls and surroundings, W)
+  // that migrates and is checkpointed.
+  void setRadiation(RadiationNetwork* r, FieldId held) {
+    radiation_ = r;
+    fRadHeld_ = held;
+  }
+  // Steps over which the radiative rates are held (1: every step), and whether they are now.
+  int radiationInterval() const { return radInterval_; }
+  bool radiationHeld() const { return holding_; }
   // Convection to the builtin fluid (enable_cfd_coupling): h A per particle, A the wetted
   // surface (Surroundings::wettedFraction of 4 pi r^2).
   void setConvection(const cmd::EnableCfdCoupling& fluid) { fluid_ = fluid; }
@@ -68,7 +77,9 @@ class HeatModule final : public Module {
 
   // This step's conductances (from the contacts just computed) and the global stability
   // limit (collective), then the internal update (sub-cycled when dt exceeds half the limit).
-  void updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list);
+  // runStart: before the first step of a run, which evaluates radiation only if not held.
+  void updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step, double dt,
+                          bool runStart);
   void integrate(ParticleStore& s, Comm& comm, double dt);
   // Explicit conduction limit of the current contacts (global min, s; 1e300 without contacts).
   double stabilityLimit() const { return lastLimit_; }
@@ -95,7 +106,7 @@ class HeatModule final : public Module {
 
  private:
   double outerCapacity(const ParticleStore& s, int i) const;  // of the cell contacts heat
-  void checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt) const;
+  void checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt);
   void checkExplicitShells(const ParticleStore& s, MPI_Comm comm, double dt) const;
   void bookConvection(int i, double joules);
 
@@ -108,6 +119,11 @@ class HeatModule final : public Module {
   std::vector<double> dry_;  // per local particle: the share of its surface above the liquid
   std::vector<double> radQ_, radLost_, radG_;
   bool radFresh_ = false;  // radQ_ and radLost_ hold the rates at the current temperatures
+  FieldId fRadHeld_ = -1;
+  int radInterval_ = 1;
+  bool intervalChosen_ = false;  // the default interval is chosen once, at the first run
+  bool holding_ = false;         // the held rates apply until the next K-th step
+  bool gone_ = false;            // a particle left or melted away since the last evaluation
   std::optional<cmd::EnableCfdCoupling> fluid_;
   std::vector<double> c_, rho_;  // per material
   FieldId fT_ = -1, fSource_ = -1, fShell_ = -1;

@@ -31,6 +31,11 @@ FieldId addReferenceField(ParticleStore& store) {
   // travels and is restarted with the particle.
   return store.addField({"radiation_reference", FieldType::Double, 4, kBorder | kMigrate | kCheckpoint});
 }
+FieldId addHeldField(ParticleStore& store) {
+  // The rates held over the radiation interval: they belong to the particle until the next
+  // evaluation, so they travel and are restarted with it.
+  return store.addField({"radiation_held_rate", FieldType::Double, 2, kMigrate | kCheckpoint});
+}
 }  // namespace
 
 RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::vector<cmd::MaterialProperties>& materials,
@@ -40,7 +45,7 @@ RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::
       network_({emissivities(cfg, materials), cfg.maxRelativeRadius,
                 cfg.surroundingsTemperature.value_or(cfg.initialParticleTemperature)},
                addScaleField(store), addReferenceField(store)) {
-  heat.setRadiation(&network_);
+  heat.setRadiation(&network_, addHeldField(store));
 }
 
 void RadiationModule::prepareRun(StepContext& ctx) {

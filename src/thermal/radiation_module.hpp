@@ -4,7 +4,8 @@
 // the neighbour list reach the radiation cutoff ((R - 2) r_max beyond contact, and the
 // references' lag) in its far pairs, and the walls' candidates the cutoff gap (R/2 - 1)
 // r_max beyond contact + skin, so radiating walls need no larger skin. The heat books carry
-// its `radiated` column.
+// its `radiated` column; the heat module holds its rates over the radiation interval in a
+// particle field registered here.
 #include <vector>
 
 #include "config/heat.hpp"

@@ -59,10 +59,12 @@ double temperatureOf(const Simulation& sim, std::int64_t id) {
   return p.col<double>(p.registry().find("temperature"))[i];
 }
 
-// One sphere cooling from T0 for `steps` steps of dt into surroundings at Te (0: space).
-double coolOne(double T0, double Te, double dt, int steps) {
+// One sphere cooling from T0 for `steps` steps of dt into surroundings at Te (0: space);
+// extra: more enable_heat_transfer keywords.
+double coolOne(double T0, double Te, double dt, int steps, const std::string& extra = "") {
   const std::string deck =
-      head(fmt("enable_heat_transfer initial_particle_temperature %g enable_radiation yes surroundings_temperature %g", T0, Te)) +
+      head(fmt("enable_heat_transfer initial_particle_temperature %g enable_radiation yes surroundings_temperature %g%s", T0,
+               Te, extra.c_str())) +
       fmt("create_particle template pa position (0,0,0)\nsimulation_timestep %g\nsimulate time_steps %d\n", dt, steps);
   auto sim = testsupport::runDeck(deck);
   EXPECT_LT(std::abs(sim->heatBooks().energyError()), 1e-12);
@@ -111,6 +113,36 @@ TEST(Radiation, SphereCoolsTowardsSurroundingsAsTheClosedFormTime) {
     if (level > 0) {
       EXPECT_NEAR(prev / err, 2.0, 0.1);
     }
+    prev = err;
+  }
+}
+
+// radiation_interval K holds the rates over K steps: for one sphere, forward Euler with the
+// step K dt (the first interval one step shorter, the phase being the step count's). At
+// dt = 0.1 ms over 5 s (50,000 steps): the error of T(5 s) must grow as K (ratio 10 +- 10 %
+// per decade: the first order of the held step), match that of K = 1 at the step K dt
+// within 5 % (the shorter first interval and the last one), and the difference from K = 1
+// at dt, relative to the temperature change T0 - T, must stay below the documented bound
+// (K - 1) dt / (2 tau0), tau0 = C / (4 eps sigma A T0^3) = 2.1 s at 1500 K.
+TEST(Radiation, IntervalErrorGrowsAsTheHeldStep) {
+  const double T0 = 1500, t = 5, dt = 1e-4, k = 0.8 * kStefanBoltzmann * kArea / kCap;
+  const double exact = T0 * std::pow(1 + 3 * k * T0 * T0 * T0 * t, -1.0 / 3);
+  const double tau0 = kCap / (4 * 0.8 * kStefanBoltzmann * kArea * T0 * T0 * T0);
+  const int steps = static_cast<int>(std::lround(t / dt));
+  const double T1 = coolOne(T0, 0, dt, steps, " radiation_interval 1");
+  double prev = std::abs(T1 - exact) / exact;
+  std::printf("K 1, dt %.0e s: T(5 s) = %.6f K, rel err %.3e\n", dt, T1, prev);
+  for (const int K : {10, 100}) {
+    const double T = coolOne(T0, 0, dt, steps, fmt(" radiation_interval %d", K));
+    const double err = std::abs(T - exact) / exact;
+    const double big = coolOne(T0, 0, K * dt, steps / K, " radiation_interval 1");
+    const double errBig = std::abs(big - exact) / exact;
+    const double held = std::abs(T - T1) / (T0 - T1), bound = (K - 1) * dt / (2 * tau0);
+    std::printf("K %d: rel err %.3e (ratio %.3f), K = 1 at dt %.0e s: %.3e; |T - T(K=1)| / (T0 - T) = %.3e, bound %.3e\n",
+                K, err, err / prev, K * dt, errBig, held, bound);
+    EXPECT_NEAR(err / prev, 10.0, 1.0);
+    EXPECT_NEAR(err / errBig, 1.0, 0.05);
+    EXPECT_LT(held, bound);
     prev = err;
   }
 }
@@ -275,6 +307,13 @@ TEST(Radiation, RefusesWhatItCannotDo) {
   noEps.replace(noEps.find(" emissivity 0.6"), 15, "");
   testsupport::expectRefused(noEps + "simulation_timestep 1e-3\nsimulate time_steps 1\n",
                              {"test.in:5", "material 'b' has no emissivity", "test.in:4"});
+  // A radiation interval that would hold the rates beyond half the radiative time scale
+  // (2.1 s at 1500 K for sphere a): 2000 steps of 1 ms.
+  const std::string held = "enable_heat_transfer initial_particle_temperature 1500 enable_radiation yes radiation_interval 2000";
+  testsupport::expectRefused(head(held) + "create_particle template pa position (0,0,0)\nsimulation_timestep 1e-3\nsimulate time_steps 1\n",
+                             {fmt("test.in:5:%d", static_cast<int>(held.find("2000")) + 1).c_str(), "radiation_interval 2000",
+                              "half the radiative time scale",
+                              fmt("use radiation_interval %d or less", static_cast<int>(0.5 * kCap / (4 * 0.8 * kStefanBoltzmann * kArea * 1500.0 * 1500 * 1500) / 1e-3)).c_str()});
   // Radiation keywords without enable_radiation yes.
   testsupport::expectRefused(head("enable_heat_transfer initial_particle_temperature 500 emissivity 0.5") +
                                  "simulation_timestep 1e-3\nsimulate time_steps 1\n",
