@@ -34,6 +34,8 @@ the SANA and other pebble-bed experiments is of order 20 %.
 Rungs: max_relative_radius R = 2.5, 3, 4, 5, 6 (eps 0.8, 1200 K); eps = 1, 0.5 (R = 4,
 1200 K); T = 800, 1600 K (R = 4, eps 0.8). --quick: R = 4, eps 0.8, 1200 K only (minutes:
 not a CTest test). A rung whose folder holds the same deck run to its end is reused.
+--radii-only: the R rungs alone. --before CSV: the radiation_bed.csv of another binary (say, before a change to the model);
+its rungs are printed beside this run's (surroundings share, leak length, k_sim / k_BB).
 The fit: theta = T - Tw follows k theta'' = h theta in each half when the beads leak h
 theta per volume to the surroundings (at Tw): a cosh/sinh fit with the leak length
 L = sqrt(k/h) fitted too gives the gradient at the source faces, hence k_sim; a straight
@@ -219,14 +221,17 @@ def main():
     ap.add_argument("--radii", type=float, nargs="+", default=[2.5, 3.0, 4.0, 5.0, 6.0],
                     help="max_relative_radius rungs (eps 0.8, 1200 K)")
     ap.add_argument("--at", type=float, default=4.0, help="max_relative_radius of the emissivity and temperature rungs")
+    ap.add_argument("--radii-only", action="store_true", help="only the max_relative_radius rungs")
+    ap.add_argument("--before", help="radiation_bed.csv of another binary, compared rung by rung")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     x = settle(a.binary, a.out)
     if a.quick:
         rungs = [(4.0, 0.8, 1200.0)]
     else:
-        rungs = [(R, 0.8, 1200.0) for R in a.radii] + [(a.at, e, 1200.0) for e in (1.0, 0.5)] + \
-                [(a.at, 0.8, T) for T in (800.0, 1600.0)]
+        rungs = [(R, 0.8, 1200.0) for R in a.radii]
+        if not a.radii_only:
+            rungs += [(a.at, e, 1200.0) for e in (1.0, 0.5)] + [(a.at, 0.8, T) for T in (800.0, 1600.0)]
     rows = []
     for R, eps, tw in rungs:
         r = run_case(a.binary, a.out, x, R, eps, tw)
@@ -243,6 +248,20 @@ def main():
     for r in rows:
         print(f"| {r['R']:g} | {r['eps']:g} | {r['T_mean']:.0f} | {r['f_env']} | {r['leak_length_mm'] / 2:.2g} | "
               f"{r['flux_reaching_walls']:.3f} | {r['k_sim']:.3g} | {r['k_line']:.3g} | {r['k_bb']:.3g} | {r['ratio']:.2f} |")
+    if a.before:
+        with open(a.before) as f:
+            old = {(float(r["R"]), float(r["eps"]), float(r["Tw"])): r for r in csv.DictReader(f)}
+        print("\n| R | eps | T (K) | surroundings share, before / now | leak length L (d), before / now | "
+              "flux reaching 3 d from the walls, before / now | k_sim / k_BB, before / now |")
+        print("|---|---|---|---|---|---|---|")
+        for r in rows:
+            b = old.get((r["R"], r["eps"], r["Tw"]))
+            if b is None:
+                continue
+            print(f"| {r['R']:g} | {r['eps']:g} | {r['Tw']:g} | {b['f_env']} / {r['f_env']} | "
+                  f"{float(b['leak_length_mm']) / 2:.2g} / {r['leak_length_mm'] / 2:.2g} | "
+                  f"{float(b['flux_reaching_walls']):.3f} / {r['flux_reaching_walls']:.3f} | "
+                  f"{float(b['ratio']):.2f} / {r['ratio']:.2f} |")
     if a.quick:
         # The quick rung's target: within the correlation's own scatter (about 20 %) of it.
         ok = all(0.75 < r["ratio"] < 1.25 and abs(r["steady_drift"]) < 1e-3 for r in rows)
