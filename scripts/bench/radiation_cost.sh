@@ -4,7 +4,9 @@
 # from the same settled bed for STEPS + 200 and for 200 steps, and the difference is the
 # cost of STEPS steps without the set-up (reading the bed, the view-factor table). Configs
 # alternate within each repetition: no heat, conduction (batchelor), conduction and
-# radiation at max_relative_radius 2.5 and 4 (emissivity 0.8). 1 rank, taskset -c 1.
+# radiation at max_relative_radius 2.5 and 4 (emissivity 0.8; the default radiation_interval,
+# 100 steps on this bed) and at 4 with radiation_interval 1 (rates every step). 1 rank,
+# taskset -c 1 (CORE=N: core N, when core 1 is taken).
 #   scripts/bench/radiation_cost.sh                      # REPS=2, STEPS=2000, N=20000
 #   SETTLED=/path/settled.h5 MELTDEM_BIN=/path/meltdem scripts/bench/radiation_cost.sh
 # Needs /usr/bin/python3 with h5py (the settled positions go through a CSV).
@@ -45,14 +47,15 @@ tail = "enable_gravity direction (0,0,-1) magnitude 9.81\nsimulation_timestep 1e
 heat = "enable_heat_transfer initial_particle_temperature 300"
 for name, h in [("mech", ""), ("batchelor", heat + "\n"),
                 ("rad2.5", heat + " enable_radiation yes emissivity 0.8 max_relative_radius 2.5\n"),
-                ("rad4", heat + " enable_radiation yes emissivity 0.8 max_relative_radius 4\n")]:
+                ("rad4", heat + " enable_radiation yes emissivity 0.8 max_relative_radius 4\n"),
+                ("rad4every", heat + " enable_radiation yes emissivity 0.8 max_relative_radius 4 radiation_interval 1\n")]:
     for n in (200, steps + 200):
         open(f"{name}_{n}.in", "w").write(head + h + tail + f"simulate time_steps {n}\n")
 EOF
 for rep in $(seq 1 "$REPS"); do
-  for name in mech batchelor rad2.5 rad4; do
+  for name in mech batchelor rad2.5 rad4 rad4every; do
     for n in 200 $((STEPS + 200)); do
-      /usr/bin/time -f "%U %S" -o t.txt taskset -c 1 "$BIN" run "${name}_${n}.in" --var px=1 --out "out_${name}_${n}_$rep" --quiet > /dev/null
+      /usr/bin/time -f "%U %S" -o t.txt taskset -c "${CORE:-1}" "$BIN" run "${name}_${n}.in" --var px=1 --out "out_${name}_${n}_$rep" --quiet > /dev/null
       echo "$rep $name $n $(cat t.txt)" >> cpu.txt
     done
   done
@@ -71,7 +74,7 @@ for (name, rep), d in cpu.items():
 base = sorted(per["batchelor"])[len(per["batchelor"]) // 2]
 mech = sorted(per["mech"])[len(per["mech"]) // 2]
 print(f"CPU seconds of {steps} steps (each repetition; medians' differences):")
-for name in ("mech", "batchelor", "rad2.5", "rad4"):
+for name in ("mech", "batchelor", "rad2.5", "rad4", "rad4every"):
     v = sorted(per[name])
     med = v[len(v) // 2]
     extra = med - (base if name.startswith("rad") else mech)

@@ -1,7 +1,6 @@
 #include "thermal/radiation_network.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <utility>
 
@@ -18,21 +17,6 @@ Vec3 refPosition(const double* ref, int i) {
   return {q[0], q[1], q[2]};
 }
 double refRadius(const double* ref, int i) { return ref[4 * static_cast<std::size_t>(i) + 3]; }
-// Directions spread evenly over the sphere (a Fibonacci lattice, 0.22 rad apart): a gap
-// narrower than that between the neighbours may go unseen.
-constexpr int kDirections = 256;
-const std::array<Vec3, kDirections>& directions() {
-  static const std::array<Vec3, kDirections> dirs = [] {
-    std::array<Vec3, kDirections> d{};
-    const double golden = M_PI * (3 - std::sqrt(5.0));
-    for (int k = 0; k < kDirections; ++k) {
-      const double z = 1 - (2 * k + 1.0) / kDirections, rho = std::sqrt(1 - z * z), phi = golden * k;
-      d[static_cast<std::size_t>(k)] = Vec3{rho * std::cos(phi), rho * std::sin(phi), z};
-    }
-    return d;
-  }();
-  return dirs;
-}
 }  // namespace
 
 RadiationNetwork::RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField)
@@ -48,7 +32,7 @@ double RadiationNetwork::listReach(double rmax) const {
 }
 
 namespace {
-constexpr char kRef = 1, kFractions = 2, kUsed = 4, kEnclosure = 8;  // what a build must redo for a particle
+constexpr char kRef = 1, kFractions = 2, kUsed = 4;  // what a build must redo for a particle
 }  // namespace
 
 void RadiationNetwork::rebuildPairs(const ParticleStore& s, const NeighborList& list) {
@@ -147,33 +131,6 @@ double RadiationNetwork::sumPairFractions(int i, const double* perPair) const {
   return sum;
 }
 
-bool RadiationNetwork::enclosed(const ParticleStore& s, int i) {
-  // A ray from the centre along u meets neighbour j (within the cutoff, at the references)
-  // when the angle to j's centre is below asin(r_j / d). Whether every ray meets one does
-  // not depend on the order of the neighbours.
-  const double* ref = s.col<double>(fRef_);
-  cones_.clear();
-  for (int e = adjStart_[static_cast<std::size_t>(i)]; e < adjStart_[static_cast<std::size_t>(i) + 1]; ++e) {
-    const std::size_t k = static_cast<std::size_t>(adj_[static_cast<std::size_t>(e)]);
-    if (af_[k] == 0) continue;
-    const int other = pairs_[k].first == i ? pairs_[k].second : pairs_[k].first;
-    const Vec3 dv = (refPosition(ref, other) - refPosition(ref, i)) + (s.shift()[other] - s.shift()[i]);
-    const double d = dv.norm(), sinA = std::min(1.0, refRadius(ref, other) / d);
-    cones_.emplace_back(dv / d, std::sqrt(1 - sinA * sinA));
-  }
-  if (cones_.empty()) return false;
-  for (const Vec3& u : directions()) {
-    bool hit = false;
-    for (const auto& [n, c] : cones_)
-      if (u.dot(n) >= c) {
-        hit = true;
-        break;
-      }
-    if (!hit) return false;
-  }
-  return true;
-}
-
 void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& list, const ContactForces& contacts) {
   const int n = s.nOwned();
   const std::size_t nl = static_cast<std::size_t>(s.size());
@@ -190,13 +147,10 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
     area_[static_cast<std::size_t>(i)] = 4 * M_PI * ri * ri;
   }
   // The view factors of the pairs with a moved end; a changed one changes both ends' sums.
-  // Whether a particle is enclosed depends on where its neighbours are: redone for both ends.
   for (const int i : dirtyList_)
     for (int e = adjStart_[static_cast<std::size_t>(i)]; e < adjStart_[static_cast<std::size_t>(i) + 1]; ++e) {
       const std::size_t k = static_cast<std::size_t>(adj_[static_cast<std::size_t>(e)]);
       const int a = pairs_[k].first, b = pairs_[k].second, other = a == i ? b : a;
-      flag[a] |= kEnclosure;
-      flag[b] |= kEnclosure;
       if ((flag[other] & kRef) && other < i) continue;  // done from the other end
       const double AF = pairArea(s, k);
       if (AF == af_[k]) continue;
@@ -206,10 +160,6 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
     }
   for (std::size_t i = 0; i < nl; ++i)
     if (flag[i] & kFractions) pairF_[i] = sumPairFractions(static_cast<int>(i), af_.data());
-  if (enclosed_.size() != static_cast<std::size_t>(n)) enclosed_.assign(static_cast<std::size_t>(n), 0);
-  for (const int i : dirtyList_) flag[i] |= kEnclosure;  // also those without pairs
-  for (int i = 0; i < n; ++i)
-    if (flag[i] & kEnclosure) enclosed_[static_cast<std::size_t>(i)] = enclosed(s, i) ? 1 : 0;
   // Walls at a temperature, wall by wall in deck order: one link per particle and wall,
   // from this step's wall contacts (only the particles near a wall).
   const auto& walls = contacts.walls();
@@ -237,10 +187,7 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
   viewSum_.assign(pairF_.begin(), pairF_.begin() + n);
   for (const WallLink& l : wallLinks_) viewSum_[static_cast<std::size_t>(l.particle)] += 0.5;
   double* scale = s.col<double>(fScale_);
-  for (int i = 0; i < n; ++i) {
-    const double v = viewSum_[static_cast<std::size_t>(i)];
-    scale[i] = enclosed_[static_cast<std::size_t>(i)] && v > 0 ? 1 / v : 1 / std::max(1.0, v);
-  }
+  for (int i = 0; i < n; ++i) scale[i] = 1 / std::max(1.0, viewSum_[static_cast<std::size_t>(i)]);
   comm.updateGhosts(s, {fScale_});
   scale = s.col<double>(fScale_);
   // The scaled pairs of every particle whose scale or view factors changed.

@@ -12,11 +12,7 @@
 // The unblocked view factors of a dense packing sum to more than 1, so each particle's are
 // scaled by s_i = 1 / max(1, sum_j F_ij + sum_w F_iw); the pair uses the smaller scale of
 // its two ends, so it stays antisymmetric, and f_env,i = 1 - (sum of i's scaled fractions)
-// >= 0 makes every particle's fractions sum to exactly one. A particle enclosed by its
-// neighbours within the cutoff (every one of kDirections directions from its centre meets
-// one of them) sees no surroundings, though its unblocked sum can fall short of 1 (the
-// beads beyond the cutoff fill the gaps): its scale is 1 / (sum_j F_ij + sum_w F_iw), which
-// gives the beads it sees the share the cut-off ones would have had. eps_a eps_b neglects the
+// >= 0 makes every particle's fractions sum to exactly one. eps_a eps_b neglects the
 // reflections between the two spheres (the reflected share goes to the surroundings).
 //
 // Sums run link by link in list order into both ends (canonical partner order), then walls
@@ -96,7 +92,6 @@ class RadiationNetwork {
   std::size_t refreshReferences(ParticleStore& s, Comm& comm);
   double pairArea(const ParticleStore& s, std::size_t k) const;
   double sumPairFractions(int i, const double* perPair) const;
-  bool enclosed(const ParticleStore& s, int i);
   template <bool kWithConductance, bool kDry>
   void linkRates(const double* T, double* q, double* g) const;
 
@@ -114,8 +109,6 @@ class RadiationNetwork {
   std::vector<int> dirtyList_;               // the local particles whose references changed
   std::vector<double> pairF_, used_;         // per local: unscaled pair fractions, scaled fractions
   std::vector<double> viewSum_;              // per owned: unscaled fractions with the walls'
-  std::vector<char> enclosed_;               // per owned: every direction meets a neighbour
-  std::vector<std::pair<Vec3, double>> cones_;  // scratch: a neighbour's direction, cos of its half-angle
   std::vector<Link> links_;                  // per pair
   std::vector<WallLink> wallLinks_, wallOld_;  // this step's (with G), the last step's
   std::vector<double> wallT4_;               // per wall
