@@ -12,7 +12,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 py=/usr/bin/python3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-lscpu | grep -E "Model name|^CPU\(s\)" | sed 's/^/# /'
+lscpu | grep -E "Model name|^CPU\(s\)|^CPU family|^Model:" | sed 's/^/# /'
 echo "# $(date -u +%FT%TZ), $reps repetitions, $steps steps, 20,000 beads"
 "$py" "$here/bed_deck.py" 20000 off --fcc 1e-6 --settle 0 --steps "$steps" --out "$work/mech" >/dev/null
 "$py" "$here/bed_deck.py" 20000 liggghts --fcc 1e-6 --settle 0 --steps "$steps" --out "$work/heat" >/dev/null

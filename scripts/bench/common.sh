@@ -120,6 +120,18 @@ run_liggghts() {
 # record KEY=VALUE... : parses a finished run into one line of RESULTS
 record() { python3 "$BENCH_DIR/bench_util.py" record "$RESULTS" "$@"; }
 
+# cpu_name: the lscpu model name with the CPU family, model and widest SIMD. A virtual
+# machine may report only "AMD EPYC" for parts as different as Zen 3 and Zen 5 (family 25
+# and 26), which run the same binary at different speeds.
+cpu_name() {
+  local fam mod simd=SSE2
+  fam=$(lscpu | sed -n 's/^CPU family: *//p' | head -1)
+  mod=$(lscpu | sed -n 's/^Model: *//p' | head -1)
+  grep -qw avx2 /proc/cpuinfo && simd=AVX2
+  grep -qw avx512f /proc/cpuinfo && simd=AVX-512
+  echo "$(lscpu | sed -n 's/^Model name: *//p' | head -1) (family $fam model $mod, $simd)"
+}
+
 machine_note() {
-  note "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+  note "machine: $(cpu_name), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 }

@@ -53,7 +53,7 @@ need_gnu_time
 need_liggghts
 build_meltdem
 machine_note
-MACHINE="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/^Mem:/{print $2}') GiB"
+MACHINE="$(cpu_name), $(nproc) cores, $(free -g | awk '/^Mem:/{print $2}') GiB"
 maxrank=$(echo "$RANKS" | tr ' ' '\n' | sort -n | tail -1)
 note "N: $NS; settle $SETTLE s once per N (LIGGGHTS, $maxrank rank(s), untimed); every launch: $WARMUP untimed" \
      "warm-up steps, then $STEPS timed steps; ranks: $RANKS; cases: $CASES"
