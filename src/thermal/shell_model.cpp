@@ -65,6 +65,11 @@ Cells cellsAt(const ShellParams& p, int a, const double* T, double hA, double Tf
   Cells c = cells(p, a);
   // One cell holds one temperature: no centre to measure the layer's heat against.
   if (!p.surfaceLayer || a < 2 || !(hA > 0) || !(c.top > 0)) return c;
+  // A particle that has melted (its solid ends inside the grid) has had its surface held at
+  // Tmelt: it is no longer the sphere uniform at Tb facing the fluid since t = 0 that the
+  // early-time solution describes. Its interior relaxes towards Tmelt, so the heat above the
+  // centre is small and would read as a thin layer for the rest of its life.
+  if (p.Rs > 0 && p.Rs < p.R0) return c;
   const double Tb = T[0], dT = Tf - Tb;
   if (dT == 0) return c;
   const double A = 4 * kPi * c.top * c.top;

@@ -39,7 +39,8 @@ struct ShellParams {
   // its half-cell and inner-face conductances use that width (w = Rs - (a-1) dr).
   double Rs = 0;
   // The outer cell's sub-cell profile (surface_layer.hpp), for the implicit solver: while
-  // the layer heated (or cooled) from the surface is thinner than kSurfaceLayerDepth R, the
+  // the layer heated (or cooled) from the surface is thinner than kSurfaceLayerDepth R and
+  // the particle has not melted (Rs, when set, is not below R0), the
   // surface temperature is the early-time solution's for the energy the particle holds above
   // its centre's temperature, not the half-cell extrapolation, which starts the surface at the
   // conductance-weighted mean (2 k/w T_out + h Tf)/(2 k/w + h) of node and fluid, far from

@@ -115,3 +115,29 @@ TEST(SurfaceLayer, ShellModelSurfaceAndBooks) {
   std::printf("5 shells, Bi = 13.3: worst |theta_s - series| %.2e up to Fo = 0.01 (half-cell start %.3f), "
               "worst book error %.2e\n", worstTs, halfStart, worstBook);
 }
+
+// A particle that has melted (Rs below R0) couples its outer node through the half cell, not
+// the layer: its interior, relaxing towards Tmelt under a surface held there, holds almost no
+// heat above its centre, which the layer would read as a layer thinner than any cell. Ice,
+// 1 mm, 5 shells, h = 10 kW/(m^2 K) in water at 350 K, centre 0.05 K below Tmelt. Against the
+// closed form of the half cell, Ts = (G_h T_out + hA Tf) / (G_h + hA), G_h = k A / (w/2), to
+// 1e-12 relative (a few operations in doubles). The same profile in a whole particle does
+// read as a thin layer: its surface comes out closer to the centre than the half cell's.
+TEST(SurfaceLayer, MeltedParticleUsesHalfCell) {
+  const double R0 = 1e-3, k = 2.2, rho = 917, c = 2100, h = 1e4, Tf = 350, Tm = 273.15;
+  ShellParams p{5, R0, k, rho, c};
+  p.surfaceLayer = true;
+  const std::vector<double> T{Tm - 0.05, Tm - 0.04, Tm - 0.03, Tm - 0.02, Tm - 0.01};
+  const double dr = R0 / p.n;
+  p.Rs = 4.5 * dr;  // the outer active cell (a = 5) cut halfway
+  const double w = p.Rs - 4 * dr, A = 4 * kPi * p.Rs * p.Rs, hA = h * A;
+  const double Gh = k * A / (0.5 * w);
+  const double want = (Gh * T[4] + hA * Tf) / (Gh + hA);
+  const double got = shellSurfaceTemperature(p, T.data(), 5, 0.0, hA, Tf);
+  EXPECT_NEAR(got, want, 1e-12 * want);
+  ShellParams whole = p;
+  whole.Rs = R0;
+  const double hAw = h * 4 * kPi * R0 * R0, Ghw = k * 4 * kPi * R0 * R0 / (0.5 * dr);
+  const double halfWhole = (Ghw * T[4] + hAw * Tf) / (Ghw + hAw);
+  EXPECT_LT(shellSurfaceTemperature(whole, T.data(), 5, 0.0, hAw, Tf), halfWhole - 1.0);
+}
