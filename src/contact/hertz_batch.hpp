@@ -14,7 +14,7 @@
 namespace meltdem::contact {
 
 struct HertzBatch {
-  static constexpr int kLanes = 16;  // 16 lanes x 43 arrays x 8 B = 5.4 KiB of a 32 KiB L1
+  static constexpr int kLanes = 64;  // 64 lanes x 43 arrays x 8 B = 21.5 KiB: stays in L1
   // Inputs. d = x_a - x_b (periodic shift included); radii; masses; fixed flags (1 or 0).
   alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes];
   alignas(64) double ra[kLanes], rb[kLanes], ma[kLanes], mb[kLanes], fixedA[kLanes], fixedB[kLanes];

@@ -221,11 +221,10 @@ std::vector<PairParams> pairParams() {
 constexpr double kDt = 1e-5;
 
 // ---- the batch --------------------------------------------------------------------------
-// Checks lanes [0, n) of one batch against the reference; returns how many slide.
 template <TangentialModel T, RollingModel R>
-int compareBatch(SimdIsa isa, int n, std::uint64_t seed) {
+void compareBatch(SimdIsa isa, int n) {
   const auto pairs = pairParams<NormalModel::Hertz>();
-  Rng rng(seed);
+  Rng rng(20261212 + static_cast<std::uint64_t>(n));
   std::vector<Lane> lanes;
   auto batch = std::make_unique<HertzBatch>();
   for (int k = 0; k < n; ++k) {
@@ -252,7 +251,11 @@ int compareBatch(SimdIsa isa, int n, std::uint64_t seed) {
     const Vec3 ft = r.force - r.force.dot(g.n) * g.n;
     if (ft.norm() >= p.friction * std::abs(r.normalForce) * (1 - 1e-12)) ++sliding;
   }
-  return sliding;
+  // A full batch covers both branches of the Coulomb cap: some lanes slide, some stick.
+  if (n == HertzBatch::kLanes) {
+    EXPECT_GT(sliding, 0);
+    EXPECT_LT(sliding, n);
+  }
 }
 
 template <TangentialModel T, RollingModel R>
@@ -260,16 +263,10 @@ void expectBatchMatchesReferenceOnAllIsas() {
   for (const SimdIsa isa : {SimdIsa::Baseline, SimdIsa::Avx2, SimdIsa::Avx512}) {
     if (!isaAvailable(isa)) continue;
     SCOPED_TRACE(isaName(isa));
-    for (const int n : {HertzBatch::kLanes, HertzBatch::kLanes - 3, 5}) {  // full, vector + remainder, short
+    for (const int n : {HertzBatch::kLanes, 37, 5}) {  // full, vector + remainder, short
       SCOPED_TRACE(n);
-      compareBatch<T, R>(isa, n, 20261212 + static_cast<std::uint64_t>(n));
+      compareBatch<T, R>(isa, n);
     }
-    // 64 lanes in full batches cover both branches of the Coulomb cap: some slide, some stick.
-    int sliding = 0, lanes = 0;
-    for (std::uint64_t b = 0; lanes < 64; ++b, lanes += HertzBatch::kLanes)
-      sliding += compareBatch<T, R>(isa, HertzBatch::kLanes, 20261276 + 1000 * b);
-    EXPECT_GT(sliding, 0);
-    EXPECT_LT(sliding, lanes);
   }
 }
 
