@@ -71,12 +71,14 @@ void MeshWall::contacts(std::span<const int> cand, const Vec3* x, const double* 
       bins_.query(mesh_, xb, r, searched);
       tris = searched;
     }
-    // Most cached triangles are a skin away: test them before sphereMeshContacts allocates.
+    // Most cached triangles are a skin away: reject them cheaply, then exactly, before
+    // sphereMeshContacts allocates.
     near.clear();
     const double r2 = r * r;
     for (const int t : tris) {
       const auto& tri = mesh_.triangles[static_cast<std::size_t>(t)];
-      if (closestPointOnTriangle(xb, V[tri[0]], V[tri[1]], V[tri[2]]).sqDist < r2) near.push_back(t);
+      if (bins_.mayReach(t, xb, r) && closestPointOnTriangle(xb, V[tri[0]], V[tri[1]], V[tri[2]]).sqDist < r2)
+        near.push_back(t);
     }
     if (near.empty()) continue;
     mc = sphereMeshContacts(mesh_, topo_, xb, r, near);

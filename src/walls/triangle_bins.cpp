@@ -141,16 +141,6 @@ TriangleBins::TriangleBins(const TriangleMesh& mesh, double cellSize) : h_(cellS
   offsets_.push_back(int(pairs.size()));
 }
 
-bool TriangleBins::farFrom(const Bound& b, const Vec3& p, double reach) {
-  double d2 = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double e = std::max({b.lo[k] - p[k], 0.0, p[k] - b.hi[k]});
-    d2 += e * e;
-  }
-  const double s = b.n.dot(p);
-  return d2 > reach * reach || s < b.omin - reach || s > b.omax + reach;
-}
-
 std::vector<int> TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff) const {
   std::vector<int> found;
   query(mesh, p, cutoff, found);

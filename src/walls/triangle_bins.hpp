@@ -13,6 +13,7 @@
 // triangle the exact test keeps and the result is the exact test's alone. Any cellSize is
 // correct; one near the cutoff is fastest. Pure: no MPI, the mesh is passed to each call and
 // must be the one binned.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,13 @@ class TriangleBins {
   // The same into `out` (cleared first), so a caller querying many points reuses one buffer.
   void query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& out) const;
 
+  // False only when triangle t is certainly farther than cutoff from p (its box or its
+  // plane's slab is): query()'s cheap test, for callers that test cached triangles
+  // themselves; widened like query()'s, so it never drops a triangle within cutoff.
+  bool mayReach(int t, const Vec3& p, double cutoff) const {
+    return !farFrom(bounds_[std::size_t(t)], p, cutoff * (1 + 1e-9) + slack_);
+  }
+
   double cellSize() const { return h_; }
   std::size_t occupiedCells() const { return keys_.size(); }
   std::size_t entries() const { return tris_.size(); }
@@ -44,7 +52,15 @@ class TriangleBins {
     Vec3 lo, hi, n;
     double omin, omax;
   };
-  static bool farFrom(const Bound& b, const Vec3& p, double reach);
+  static bool farFrom(const Bound& b, const Vec3& p, double reach) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = std::max({b.lo[k] - p[k], 0.0, p[k] - b.hi[k]});
+      d2 += e * e;
+    }
+    const double s = b.n.dot(p);
+    return d2 > reach * reach || s < b.omin - reach || s > b.omax + reach;
+  }
 
   Vec3 origin_ = Vec3::Zero();
   double h_ = 0;
