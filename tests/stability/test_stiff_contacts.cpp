@@ -23,7 +23,8 @@ constexpr double kR = 1e-4, kE = 210e9, kNu = 0.3, kRho = 7800, kGap = 5e-6;
 
 double rayleigh() { return contact::rayleighTime(kR, kRho, kE, kNu); }
 
-std::string deck(double dt, double v, double time) {
+// The box and the steel of every deck here: its first four lines.
+std::string steelBox() {
   std::ostringstream d;
   d.precision(17);
   d << "simulation_domain low (-0.001,-0.001,-0.0001) high (0.001,0.001,0.0004)\n"
@@ -31,8 +32,15 @@ std::string deck(double dt, double v, double time) {
        "materials {steel}\n"
        "material_properties steel density "
     << kRho << " youngsModulus " << kE << " poissonsRatio " << kNu
-    << " coefficientRestitution 1 coefficientFriction 0.3\n"
-       "wall_contact_model normal hertz tangential history\n"
+    << " coefficientRestitution 1 coefficientFriction 0.3\n";
+  return d.str();
+}
+
+std::string deck(double dt, double v, double time) {
+  std::ostringstream d;
+  d.precision(17);
+  d << steelBox()
+    << "wall_contact_model normal hertz tangential history\n"
        "particle_template id ball material steel radius "
     << kR << "\n"
        "primitive_wall id floor material steel type plane normal_axis z offset 0 direction +\n"
@@ -137,13 +145,8 @@ namespace {
 std::string chargedLaterDeck(double dt) {
   std::ostringstream d;
   d.precision(17);
-  d << "simulation_domain low (-0.001,-0.001,-0.0001) high (0.001,0.001,0.0004)\n"
-       "boundary_conditions x fixed y fixed z fixed\n"
-       "materials {steel}\n"
-       "material_properties steel density "
-    << kRho << " youngsModulus " << kE << " poissonsRatio " << kNu
-    << " coefficientRestitution 1 coefficientFriction 0.3\n"
-       "particle_template id ball material steel radius "
+  d << steelBox()
+    << "particle_template id ball material steel radius "
     << kR << "\n"
        "region id top type block low (-0.0008,-0.0008,0.0001) high (0.0008,0.0008,0.0003)\n"
        "particle_distribution id d templates {ball} fractions {1}\n"
