@@ -19,10 +19,12 @@ MeshPose poseAt(const MeshMotion& m, double t) {
 
 Vec3 axisPointAt(const MeshMotion& m, double t) { return m.point + m.velocity * elapsed(m, t); }
 
-Vec3 surfaceVelocity(const MeshMotion& m, double t, const Vec3& world) {
-  if (t <= m.startTime) return Vec3::Zero();
-  return m.velocity + m.omega * m.axis.cross(world - axisPointAt(m, t));
+SurfaceVelocity surfaceVelocityAt(const MeshMotion& m, double t) {
+  if (t <= m.startTime) return {};
+  return {m.velocity, m.axis, axisPointAt(m, t), m.omega};
 }
+
+Vec3 surfaceVelocity(const MeshMotion& m, double t, const Vec3& world) { return surfaceVelocityAt(m, t).at(world); }
 
 double travelBound(const MeshMotion& m, double t0, double t1, double reach) {
   const double dt = std::abs(elapsed(m, t1) - elapsed(m, t0));

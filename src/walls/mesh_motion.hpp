@@ -7,6 +7,7 @@
 // where x0 is the loaded (body) position. The surface velocity at a world point p is
 // velocity + omega axis x (p - point - velocity tau) (0 before the start).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "core/vec3.hpp"
 
@@ -31,6 +32,13 @@ struct MeshPose {
 
 MeshPose poseAt(const MeshMotion& m, double t);
 Vec3 surfaceVelocity(const MeshMotion& m, double t, const Vec3& world);
+// The surface velocity field at one time, for many points: at(p) = surfaceVelocity(m, t, p).
+struct SurfaceVelocity {
+  Vec3 velocity{0, 0, 0}, axis{0, 0, 1}, axisPoint{0, 0, 0};
+  double omega = 0;
+  Vec3 at(const Vec3& world) const { return velocity + omega * axis.cross(world - axisPoint); }
+};
+SurfaceVelocity surfaceVelocityAt(const MeshMotion& m, double t);
 // The axis point at time t (where torques on a rotating mesh are taken about).
 Vec3 axisPointAt(const MeshMotion& m, double t);
 // An upper bound on how far a body point within `reach` of the axis point moves from t0 to

@@ -8,7 +8,9 @@
 // The bins and the topology are in the mesh's body frame (the loaded positions); a moving
 // mesh (MeshMotion) maps each particle into that frame at the step's time, so nothing is
 // rebinned as it moves. pick() keeps, per candidate, the triangles within radius + margin
-// (queried once per neighbour-list rebuild); contacts() tests only those each step.
+// (queried once per neighbour-list rebuild), nearest first with their distances then;
+// contacts() tests only those each step, and stops at the first one the candidate's travel
+// since the pick cannot have brought within its radius.
 #include <memory>
 
 #include "walls/mesh_motion.hpp"

@@ -147,8 +147,10 @@ std::vector<int> TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, do
   return found;
 }
 
-void TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& found) const {
+void TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& found,
+                         std::vector<double>* sqDist) const {
   found.clear();
+  if (sqDist) sqDist->clear();
   if (keys_.empty() || !(cutoff >= 0)) return;
   std::int64_t i0[3], i1[3];
   for (int k = 0; k < 3; ++k) {
@@ -178,12 +180,16 @@ void TriangleBins::query(const TriangleMesh& mesh, const Vec3& p, double cutoff,
   std::sort(found.begin(), found.end());
   found.erase(std::unique(found.begin(), found.end()), found.end());
   const double c2 = cutoff * cutoff;
-  std::erase_if(found, [&](int t) {
+  std::size_t kept = 0;
+  for (const int t : found) {
     const auto& tri = mesh.triangles[t];
-    return closestPointOnTriangle(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]],
-                                  mesh.vertices[tri[2]])
-               .sqDist > c2;
-  });
+    const double d2 =
+        closestPointOnTriangle(p, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]).sqDist;
+    if (d2 > c2) continue;
+    found[kept++] = t;
+    if (sqDist) sqDist->push_back(d2);
+  }
+  found.resize(kept);
 }
 
 }  // namespace meltdem

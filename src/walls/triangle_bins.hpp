@@ -30,17 +30,15 @@ class TriangleBins {
   TriangleBins(const TriangleMesh& mesh, double cellSize);
 
   std::vector<int> query(const TriangleMesh& mesh, const Vec3& p, double cutoff) const;
-  // The same into `out` (cleared first), so a caller querying many points reuses one buffer.
-  void query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& out) const;
-
-  // False only when triangle t is certainly farther than cutoff from p (its box or its
-  // plane's slab is): query()'s cheap test, for callers that test cached triangles
-  // themselves; widened like query()'s, so it never drops a triangle within cutoff.
-  bool mayReach(int t, const Vec3& p, double cutoff) const {
-    return !farFrom(bounds_[std::size_t(t)], p, cutoff * (1 + 1e-9) + slack_);
-  }
+  // The same into `out` (cleared first), so a caller querying many points reuses one buffer;
+  // with `sqDist`, also each found triangle's squared distance from p (the exact test's).
+  void query(const TriangleMesh& mesh, const Vec3& p, double cutoff, std::vector<int>& out,
+             std::vector<double>* sqDist = nullptr) const;
 
   double cellSize() const { return h_; }
+  // A length far above the rounding of any distance between a point near the mesh and one of
+  // its triangles (1e-9 of the coordinates' magnitude; rounding is a few ulps of it).
+  double roundingSlack() const { return slack_; }
   std::size_t occupiedCells() const { return keys_.size(); }
   std::size_t entries() const { return tris_.size(); }
 

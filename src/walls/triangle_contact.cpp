@@ -147,13 +147,31 @@ std::vector<MeshContact> sphereMeshContacts(const TriangleMesh& mesh, const Mesh
   std::vector<int> cand(candidates.begin(), candidates.end());
   std::sort(cand.begin(), cand.end());
   cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
-
   const auto& V = mesh.vertices;
-  std::vector<MeshContact> hits;
-  std::vector<double> dist;
+  std::vector<NearTriangle> near;
+  near.reserve(cand.size());
   for (int t : cand) {
     const auto& tri = mesh.triangles[t];
-    const ClosestPoint cp = closestPointOnTriangle(centre, V[tri[0]], V[tri[1]], V[tri[2]]);
+    near.push_back({t, closestPointOnTriangle(centre, V[tri[0]], V[tri[1]], V[tri[2]])});
+  }
+  ContactScratch scratch;
+  std::vector<MeshContact> out;
+  sphereMeshContacts(mesh, topo, centre, radius, near, scratch, out);
+  return out;
+}
+
+void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topo, const Vec3& centre, double radius,
+                        std::span<const NearTriangle> near, ContactScratch& scratch, std::vector<MeshContact>& out) {
+  const auto& V = mesh.vertices;
+  // The touching contacts are gathered in `out`, which the rule below then compacts.
+  std::vector<MeshContact>& hits = out;
+  std::vector<double>& dist = scratch.dist;
+  hits.clear();
+  dist.clear();
+  for (const NearTriangle& nt : near) {
+    const int t = nt.triangle;
+    const ClosestPoint& cp = nt.cp;
+    const auto& tri = mesh.triangles[t];
     if (!(cp.sqDist < radius * radius)) continue;
     MeshContact c;
     c.triangle = t;
@@ -179,14 +197,15 @@ std::vector<MeshContact> sphereMeshContacts(const TriangleMesh& mesh, const Mesh
     hits.push_back(c);
     dist.push_back(d);
   }
-  if (hits.size() <= 1) return hits;
+  if (hits.size() <= 1) return;
 
   const double eps = kMergeTolerance * topo.lengthScale;
   const double eps2 = eps * eps;
   const std::size_t n = hits.size();
 
   // 1. dominance
-  std::vector<char> alive(n, 1);
+  std::vector<char>& alive = scratch.alive;
+  alive.assign(n, 1);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n && alive[i]; ++j) {
       if (j == i || (hits[j].point - hits[i].point).squaredNorm() <= eps2) continue;
@@ -196,7 +215,8 @@ std::vector<MeshContact> sphereMeshContacts(const TriangleMesh& mesh, const Mesh
     }
 
   // 2. one per coplanar patch: the lowest triangle index within eps of the patch's closest.
-  std::vector<char> keep(n, 0);
+  std::vector<char>& keep = scratch.keep;
+  keep.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!alive[i]) continue;
     double dmin = dist[i];
@@ -208,19 +228,20 @@ std::vector<MeshContact> sphereMeshContacts(const TriangleMesh& mesh, const Mesh
     keep[i] = first;
   }
 
-  // 3. merge coincident points across patches, keeping the lowest triangle index.
-  std::vector<MeshContact> out;
+  // 3. merge coincident points across patches, keeping the lowest triangle index. In place:
+  // the kept contacts move to the front, in order.
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!keep[i]) continue;
     bool dup = false;
-    for (const MeshContact& k : out)
-      if ((k.point - hits[i].point).squaredNorm() <= eps2) {
+    for (std::size_t k = 0; k < kept; ++k)
+      if ((hits[k].point - hits[i].point).squaredNorm() <= eps2) {
         dup = true;
         break;
       }
-    if (!dup) out.push_back(hits[i]);
+    if (!dup) hits[kept++] = hits[i];
   }
-  return out;
+  hits.resize(kept);
 }
 
 }  // namespace meltdem

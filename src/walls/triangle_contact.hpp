@@ -100,4 +100,20 @@ std::vector<MeshContact> sphereMeshContacts(const TriangleMesh& mesh, const Mesh
                                             const Vec3& centre, double radius,
                                             std::span<const int> candidates);
 
+// The same rule for a caller that has the closest points already (a contact loop that
+// rejected the far triangles by them): `near` holds closestPointOnTriangle(centre, ...) of
+// each triangle, ascending by triangle and unique, and must include every triangle within
+// `radius`. The contacts go to `out` (cleared first); `scratch` keeps its buffers between
+// calls, so a loop over many spheres allocates nothing once they have grown.
+struct NearTriangle {
+  int triangle = 0;
+  ClosestPoint cp;
+};
+struct ContactScratch {
+  std::vector<double> dist;
+  std::vector<char> alive, keep;
+};
+void sphereMeshContacts(const TriangleMesh& mesh, const MeshTopology& topo, const Vec3& centre, double radius,
+                        std::span<const NearTriangle> near, ContactScratch& scratch, std::vector<MeshContact>& out);
+
 }  // namespace meltdem

@@ -50,14 +50,20 @@ struct WallHit {
 };
 
 // Per candidate s, the items it may touch: items[start[s], start[s+1]). Invalid (no pick
-// with a finite margin yet): contacts() search from scratch.
+// with a finite margin yet): contacts() search from scratch. A wall may also keep, for its
+// own per-step rejection, each item's gap (its distance from the candidate at the pick) and
+// each candidate's anchor (where it was then, in the wall's frame).
 struct WallCache {
   std::vector<int> start, items;
+  std::vector<double> gap;
+  std::vector<Vec3> anchor;
   double pickTime = 0;
   bool valid = false;
   void clear() {
     start.assign(1, 0);
     items.clear();
+    gap.clear();
+    anchor.clear();
     valid = false;
   }
 };
