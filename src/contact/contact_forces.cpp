@@ -238,7 +238,49 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
     // Springs against a rotating wall are stored in its body frame (walls/wall.hpp).
     const bool rotates = wall.rotates();
     const Eigen::Matrix3d toWorld = rotates ? wall.orientation(time) : Eigen::Matrix3d::Identity();
-    for (const WallHit& hit : hitScratch_) {
+    const std::size_t base = nowHits.particle.size();
+    nowHits.resize(base + hitScratch_.size());
+    // Books contact h (in hit order, so each particle's sum and the wall's run in that order).
+    auto finish = [&](std::size_t h, const Vec3& force, const Vec3& torqueA, const Vec3& torqueB,
+                      const Vec3& springWorld, double elastic) {
+      const WallHit& hit = hitScratch_[h];
+      const int i = cand[static_cast<std::size_t>(hit.slot)];
+      const std::size_t q = base + h;
+      nowHits.history[q] = rotates ? Vec3(toWorld.transpose() * springWorld) : springWorld;
+      nowHits.touch[q] = 1;
+      f[i] += force;
+      t[i] += torqueA;
+      wallF += force;
+      // On the wall: the reaction at the contact point (on the wall's surface), and the
+      // law's torque on the other body.
+      const Vec3 point = x[i] - (rad[i] - hit.overlap) * hit.n;
+      nowHits.force[q] = -force;
+      nowHits.torque[q] = (point - origin).cross(-force) + torqueB;
+      const double ratio = hit.overlap / rad[i];
+      if (ratio > stats_.maxOverlapRatio) {
+        stats_.maxOverlapRatio = ratio;
+        stats_.maxOverlapIdA = id[i];
+        stats_.maxOverlapIdB = -1 - static_cast<std::int64_t>(k);
+      }
+      stats_.elasticEnergy += elastic;
+    };
+    // Hertz contacts go through the SIMD lanes (the scalar law's bits), booked in hit order.
+    [[maybe_unused]] contact::HertzBatch& bt = *batch_;
+    [[maybe_unused]] int lane[contact::HertzBatch::kLanes];
+    [[maybe_unused]] int nb = 0;
+    [[maybe_unused]] auto flush = [&] {
+      contact::hertzWallBatch<T, R>(bt, nb, dt);
+      for (int b = 0; b < nb; ++b)
+        finish(static_cast<std::size_t>(lane[b]), Vec3(bt.fx[b], bt.fy[b], bt.fz[b]),
+               Vec3(bt.tax[b], bt.tay[b], bt.taz[b]), Vec3(bt.tbx[b], bt.tby[b], bt.tbz[b]),
+               Vec3(bt.hx[b], bt.hy[b], bt.hz[b]), bt.energy[b]);
+      nb = 0;
+    };
+    const bool oneMaterial = mat_.count() == 1;
+    if constexpr (N == cmd::NormalModel::Hertz)
+      if (oneMaterial) bt.setParamsAll(contact::lawParams<N>(mat_.wallPair(0, wall.material())));
+    for (std::size_t h = 0; h < hitScratch_.size(); ++h) {
+      const WallHit& hit = hitScratch_[h];
       const int i = cand[static_cast<std::size_t>(hit.slot)];
       while (o < oEnd && (before.particle[o] < i || (before.particle[o] == i && before.key[o] < hit.key))) ++o;
       Vec3 spring = Vec3::Zero();
@@ -247,49 +289,73 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
         spring = before.history[o];
         touch = before.touch[o];
       }
-      nowHits.key.push_back(hit.key);
-      nowHits.particle.push_back(i);
-      nowHits.overlap.push_back(hit.overlap);  // fixed particles still touch (and conduct)
+      const std::size_t q = base + h;
+      nowHits.key[q] = hit.key;
+      nowHits.particle[q] = i;
+      nowHits.overlap[q] = hit.overlap;  // fixed particles still touch (and conduct)
       if (fixed[i] || hit.overlap <= 0) {
-        nowHits.history.push_back(fixed[i] ? spring : Vec3::Zero());
-        nowHits.touch.push_back(fixed[i] ? touch : 0);
-        nowHits.force.push_back(Vec3::Zero());
-        nowHits.torque.push_back(Vec3::Zero());
+        nowHits.history[q] = fixed[i] ? spring : Vec3::Zero();
+        nowHits.touch[q] = fixed[i] ? touch : 0;
+        nowHits.force[q] = Vec3::Zero();
+        nowHits.torque[q] = Vec3::Zero();
         continue;
       }
-      const contact::ContactGeom g =
-          moving ? contact::contactGeom(contact::wallGeometry(hit.overlap, contact::d3(hit.n), rad[i], m[i]), v[i],
-                                        hit.velocity, w[i], wallOmega)
-                 : contact::contactGeom(contact::wallGeometry(hit.overlap, contact::d3(hit.n), rad[i], m[i]), v[i],
-                                        Vec3::Zero(), w[i], Vec3::Zero());
       if (mat[i] != lastMat) {
         lastMat = mat[i];
         pp = &mat_.wallPair(static_cast<int>(mat[i]), wall.material());
       }
       if (rotates) spring = toWorld * spring;
-      const contact::ContactResult res = contact::evaluateT<N, T, R>(*pp, g, spring, dt);
-      nowHits.history.push_back(rotates ? Vec3(toWorld.transpose() * spring) : spring);
-      nowHits.touch.push_back(1);
-      f[i] += res.force;
-      t[i] += res.torqueA;
-      wallF += res.force;
-      // On the wall: the reaction at the contact point (on the wall's surface), and the
-      // law's torque on the other body.
-      const Vec3 point = x[i] - (rad[i] - hit.overlap) * hit.n;
-      nowHits.force.push_back(-res.force);
-      nowHits.torque.push_back((point - origin).cross(-res.force) + res.torqueB);
-      const double ratio = hit.overlap / rad[i];
-      if (ratio > stats_.maxOverlapRatio) {
-        stats_.maxOverlapRatio = ratio;
-        stats_.maxOverlapIdA = id[i];
-        stats_.maxOverlapIdB = -1 - static_cast<std::int64_t>(k);
+      const Vec3 vWall = moving ? hit.velocity : Vec3::Zero();
+      const Vec3 wWall = moving ? wallOmega : Vec3::Zero();
+      if constexpr (N == cmd::NormalModel::Hertz) {
+        const int b = nb++;
+        lane[b] = static_cast<int>(h);
+        bt.overlap[b] = hit.overlap;
+        bt.dx[b] = hit.n.x();
+        bt.dy[b] = hit.n.y();
+        bt.dz[b] = hit.n.z();
+        bt.ra[b] = rad[i];
+        bt.ma[b] = m[i];
+        bt.vax[b] = v[i].x();
+        bt.vay[b] = v[i].y();
+        bt.vaz[b] = v[i].z();
+        bt.vbx[b] = vWall.x();
+        bt.vby[b] = vWall.y();
+        bt.vbz[b] = vWall.z();
+        bt.wax[b] = w[i].x();
+        bt.way[b] = w[i].y();
+        bt.waz[b] = w[i].z();
+        bt.wbx[b] = wWall.x();
+        bt.wby[b] = wWall.y();
+        bt.wbz[b] = wWall.z();
+        if (!oneMaterial) bt.setParams(b, contact::lawParams<N>(*pp));
+        bt.hx[b] = spring.x();
+        bt.hy[b] = spring.y();
+        bt.hz[b] = spring.z();
+        if (nb == contact::HertzBatch::kLanes) flush();
+      } else {
+        const contact::ContactGeom g = contact::contactGeom(
+            contact::wallGeometry(hit.overlap, contact::d3(hit.n), rad[i], m[i]), v[i], vWall, w[i], wWall);
+        const contact::ContactResult res = contact::evaluateT<N, T, R>(*pp, g, spring, dt);
+        finish(h, res.force, res.torqueA, res.torqueB, spring, res.elasticEnergy);
       }
-      stats_.elasticEnergy += res.elasticEnergy;
     }
+    if constexpr (N == cmd::NormalModel::Hertz)
+      if (nb > 0) flush();
     nowHits.start[k + 1] = nowHits.particle.size();
     stats_.wallForce[k] += wallF;
   }
   std::swap(wallHits_, wallScratch_);
+}
+
+void ContactForces::WallHits::resize(std::size_t n) {
+  key.resize(n);
+  particle.resize(n);
+  history.resize(n);
+  force.resize(n);
+  torque.resize(n);
+  touch.resize(n);
+  overlap.resize(n);
 }
 
 void ContactForces::WallHits::clear() {

@@ -6,8 +6,9 @@
 // order, on any rank count. The loops are instantiated per combination of contact
 // sub-models (contact::dispatchModel), so the hot loop never branches on options; Hertz
 // pairs are gathered into SIMD batches (contact/hertz_batch.hpp, the scalar law's bits)
-// and booked in list order, as one pair at a time would be; Hooke pairs and walls call the
-// scalar law (contact::evaluateT) with the same geometry functions. Live tangential
+// and booked in list order, as one pair at a time would be, and so are Hertz wall contacts
+// (booked in the wall's order); Hooke contacts call the scalar law (contact::evaluateT) with
+// the same geometry functions. Live tangential
 // histories sit in per-pair arrays beside the list; save()/load() move them to and from
 // the ContactHistoryStore at rebuilds.
 // Walls see only their candidates: the particles within radius + skin of the wall at the
@@ -97,7 +98,7 @@ class ContactForces {
   std::vector<char> pairTouch_;
   std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; grows, never shrinks
   std::size_t nTouching_ = 0;
-  std::unique_ptr<contact::HertzBatch> batch_;  // SIMD lanes of the Hertz pair loop
+  std::unique_ptr<contact::HertzBatch> batch_;  // SIMD lanes of the Hertz pair and wall loops
   // Per wall k: its candidates (owned indices, ascending), what the wall cached for them,
   // the margin they were picked with, and the travel a moving wall may make before a new pick.
   std::vector<std::vector<int>> wallCand_;
@@ -112,6 +113,7 @@ class ContactForces {
     std::vector<Vec3> history, force, torque;
     std::vector<char> touch;
     std::vector<double> overlap;
+    void resize(std::size_t n);
     void clear();
   };
   template <class V>

@@ -13,12 +13,13 @@
 namespace meltdem::contact {
 namespace {
 
-// Lane i: pairGeometry, then law<Hertz, T, R>, on the lane's components.
-template <cmd::TangentialModel T, cmd::RollingModel R>
+// Lane i: pairGeometry (Wall: wallGeometry), then law<Hertz, T, R>, on the lane's components.
+template <bool Wall, cmd::TangentialModel T, cmd::RollingModel R>
 [[gnu::always_inline]] inline void lane(HertzBatch& b, int i, double dt) {
-  const double ra = b.ra[i], rb = b.rb[i];
-  const Geometry g = pairGeometry({b.dx[i], b.dy[i], b.dz[i]}, ra, rb, b.ma[i], b.mb[i],
-                                  b.fixedA[i] != 0, b.fixedB[i] != 0);
+  const double ra = b.ra[i], rb = Wall ? 0.0 : b.rb[i];
+  const Geometry g = Wall ? wallGeometry(b.overlap[i], {b.dx[i], b.dy[i], b.dz[i]}, ra, b.ma[i])
+                          : pairGeometry({b.dx[i], b.dy[i], b.dz[i]}, ra, rb, b.ma[i], b.mb[i],
+                                         b.fixedA[i] != 0, b.fixedB[i] != 0);
   const LawParams p{b.Estar[i], b.Gstar[i], b.damp[i], b.dampRatio[i], b.mu[i], b.muRoll[i], 0.0};
   D3 xi{0, 0, 0};
   if constexpr (T == cmd::TangentialModel::History) xi = {b.hx[i], b.hy[i], b.hz[i]};
@@ -40,7 +41,7 @@ template <cmd::TangentialModel T, cmd::RollingModel R>
   b.tby[i] = r.torqueB.y;
   b.tbz[i] = r.torqueB.z;
   b.overlap[i] = g.overlap;
-  b.ratio[i] = g.overlap / (ra < rb ? ra : rb);
+  b.ratio[i] = Wall ? g.overlap / ra : g.overlap / (ra < rb ? ra : rb);
   b.contactRadius[i] = r.contactRadius;
   b.energy[i] = r.energy;
 }
@@ -49,22 +50,33 @@ template <cmd::TangentialModel T, cmd::RollingModel R>
 // by reference) declared in the body of the `omp simd` loop itself, GCC 12 does not
 // vectorise it ("no vectype" for the loads; OpenMP lowering, which runs before inlining,
 // privatises such variables per lane); declared in the inlined callee they become scalars.
-template <cmd::TangentialModel T, cmd::RollingModel R>
+template <bool Wall, cmd::TangentialModel T, cmd::RollingModel R>
 [[gnu::always_inline]] inline void lanes(HertzBatch& b, int n, double dt) {
 #pragma omp simd
-  for (int i = 0; i < n; ++i) lane<T, R>(b, i, dt);
+  for (int i = 0; i < n; ++i) lane<Wall, T, R>(b, i, dt);
 }
 
-// One entry point per sub-model combination and instruction set; hertzBatch picks the one
-// asked for (the widest the CPU has by default; tests call each in turn).
-template <cmd::TangentialModel T, cmd::RollingModel R>
-void sse2(HertzBatch& b, int n, double dt) { lanes<T, R>(b, n, dt); }
+// One entry point per contact kind, sub-model combination and instruction set; hertzBatch
+// and hertzWallBatch pick the one asked for (the widest the CPU has by default; tests call
+// each in turn).
+template <bool Wall, cmd::TangentialModel T, cmd::RollingModel R>
+void sse2(HertzBatch& b, int n, double dt) { lanes<Wall, T, R>(b, n, dt); }
 #if MELTDEM_X86_SIMD
-template <cmd::TangentialModel T, cmd::RollingModel R>
-[[gnu::target("avx2")]] void avx2(HertzBatch& b, int n, double dt) { lanes<T, R>(b, n, dt); }
-template <cmd::TangentialModel T, cmd::RollingModel R>
-[[gnu::target("avx512f")]] void avx512(HertzBatch& b, int n, double dt) { lanes<T, R>(b, n, dt); }
+template <bool Wall, cmd::TangentialModel T, cmd::RollingModel R>
+[[gnu::target("avx2")]] void avx2(HertzBatch& b, int n, double dt) { lanes<Wall, T, R>(b, n, dt); }
+template <bool Wall, cmd::TangentialModel T, cmd::RollingModel R>
+[[gnu::target("avx512f")]] void avx512(HertzBatch& b, int n, double dt) { lanes<Wall, T, R>(b, n, dt); }
 #endif
+
+template <bool Wall, cmd::TangentialModel T, cmd::RollingModel R>
+void run(HertzBatch& b, int n, double dt, SimdIsa isa) {
+#if MELTDEM_X86_SIMD
+  if (isa == SimdIsa::Avx512) return avx512<Wall, T, R>(b, n, dt);
+  if (isa == SimdIsa::Avx2) return avx2<Wall, T, R>(b, n, dt);
+#endif
+  (void)isa;
+  sse2<Wall, T, R>(b, n, dt);
+}
 
 }  // namespace
 
@@ -94,18 +106,22 @@ const char* isaName(SimdIsa isa) {
 
 template <cmd::TangentialModel T, cmd::RollingModel R>
 void hertzBatch(HertzBatch& b, int n, double dt, SimdIsa isa) {
-#if MELTDEM_X86_SIMD
-  if (isa == SimdIsa::Avx512) return avx512<T, R>(b, n, dt);
-  if (isa == SimdIsa::Avx2) return avx2<T, R>(b, n, dt);
-#endif
-  (void)isa;
-  sse2<T, R>(b, n, dt);
+  run<false, T, R>(b, n, dt, isa);
 }
 
-// Compiled here, with this file's flags, for each model the Hertz pair loop instantiates.
-template void hertzBatch<cmd::TangentialModel::History, cmd::RollingModel::Off>(HertzBatch&, int, double, SimdIsa);
-template void hertzBatch<cmd::TangentialModel::History, cmd::RollingModel::Cdt>(HertzBatch&, int, double, SimdIsa);
-template void hertzBatch<cmd::TangentialModel::NoHistory, cmd::RollingModel::Off>(HertzBatch&, int, double, SimdIsa);
-template void hertzBatch<cmd::TangentialModel::NoHistory, cmd::RollingModel::Cdt>(HertzBatch&, int, double, SimdIsa);
+template <cmd::TangentialModel T, cmd::RollingModel R>
+void hertzWallBatch(HertzBatch& b, int n, double dt, SimdIsa isa) {
+  run<true, T, R>(b, n, dt, isa);
+}
+
+// Compiled here, with this file's flags, for each model the Hertz contact loops instantiate.
+#define MELTDEM_HERTZ_BATCH(T, R)                                                  \
+  template void hertzBatch<cmd::TangentialModel::T, cmd::RollingModel::R>(HertzBatch&, int, double, SimdIsa); \
+  template void hertzWallBatch<cmd::TangentialModel::T, cmd::RollingModel::R>(HertzBatch&, int, double, SimdIsa);
+MELTDEM_HERTZ_BATCH(History, Off)
+MELTDEM_HERTZ_BATCH(History, Cdt)
+MELTDEM_HERTZ_BATCH(NoHistory, Off)
+MELTDEM_HERTZ_BATCH(NoHistory, Cdt)
+#undef MELTDEM_HERTZ_BATCH
 
 }  // namespace meltdem::contact

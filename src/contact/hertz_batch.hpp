@@ -1,6 +1,7 @@
 #pragma once
 // The Hertz-Mindlin law (contact::law<Hertz, T, R> of contact_law_impl.hpp, from the centre
-// offset through pairGeometry) over a batch of touching particle-particle pairs, in
+// offset through pairGeometry, or from a wall's overlap and normal through wallGeometry)
+// over a batch of touching particle-particle pairs or particle-wall contacts, in
 // structure-of-arrays lanes that the compiler turns into SIMD (AVX-512, AVX2 or the baseline
 // SSE2, chosen at run time on x86-64). hertz_batch.cpp is compiled without FMA contraction,
 // so every lane gives the scalar law's bits on any ISA: results do not depend on the
@@ -54,5 +55,14 @@ const char* isaName(SimdIsa isa);
 // hertz_batch.cpp for every tangential x rolling model.
 template <cmd::TangentialModel T, cmd::RollingModel R>
 void hertzBatch(HertzBatch& b, int n, double dt, SimdIsa isa = bestIsa());
+
+// The same law for particle-wall contacts (wallGeometry: the wall of infinite radius and
+// mass). Per lane the caller fills overlap (> 0, an input here), d = the unit normal from
+// the wall to the particle, the particle's ra, ma, va, wa, the wall's surface velocity at the
+// contact in vb and its angular velocity in wb, the parameters and the spring; rb, mb and
+// the fixed flags are not read. Outputs as for pairs (torque b is the law's torque on the
+// wall), with ratio = overlap / ra.
+template <cmd::TangentialModel T, cmd::RollingModel R>
+void hertzWallBatch(HertzBatch& b, int n, double dt, SimdIsa isa = bestIsa());
 
 }  // namespace meltdem::contact

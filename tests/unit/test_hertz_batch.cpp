@@ -6,7 +6,7 @@
 // the shared body fails here (test_contact_law and test_contact_impact check the law
 // against closed forms). Lanes slide, stick, drop a spring left along the normal, have
 // fixed partners, do not turn, or have coincident centres; all tangential x rolling models,
-// Hertz and (scalar) Hooke, pairs and walls.
+// Hertz and (scalar) Hooke, pairs and walls (batched too: walls that move and turn).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -281,6 +281,63 @@ TEST(HertzBatch, DashpotNoRollingMatchesReferenceBitForBit) {
 }
 TEST(HertzBatch, DashpotRollingMatchesReferenceBitForBit) {
   expectBatchMatchesReferenceOnAllIsas<TangentialModel::NoHistory, RollingModel::Cdt>();
+}
+
+// Wall lanes: particle a of each lane on a wall that moves with the lane's vb and turns
+// with its wb (as a mesh's surface velocity and angular velocity at the contact).
+template <TangentialModel T, RollingModel R>
+void compareWallBatch(SimdIsa isa, int n) {
+  const auto pairs = pairParams<NormalModel::Hertz>();
+  Rng rng(20261218 + static_cast<std::uint64_t>(n));
+  std::vector<Lane> lanes;
+  auto batch = std::make_unique<HertzBatch>();
+  HertzBatch& b = *batch;
+  for (int k = 0; k < n; ++k) {
+    lanes.push_back(makeLane(rng, k, true));
+    const Lane& l = lanes.back();
+    fill(b, k, l, pairs[static_cast<std::size_t>(l.params)]);
+    const ContactGeom g = referenceWallGeometry(l);
+    b.overlap[k] = g.overlap;
+    b.dx[k] = g.n.x(); b.dy[k] = g.n.y(); b.dz[k] = g.n.z();
+    b.rb[k] = b.mb[k] = std::nan("");  // not read
+  }
+  hertzWallBatch<T, R>(b, n, kDt, isa);
+  for (int k = 0; k < n; ++k) {
+    const Lane& l = lanes[static_cast<std::size_t>(k)];
+    const PairParams& p = pairs[static_cast<std::size_t>(l.params)];
+    ContactGeom g = referenceWallGeometry(l);
+    g.vb = l.vb;
+    g.wb = l.wb;
+    Vec3 h = l.hist;
+    const ContactResult r = reference<NormalModel::Hertz, T, R>(p, g, h, kDt);
+    expectBits(Vec3(b.fx[k], b.fy[k], b.fz[k]), r.force, "wall force", k);
+    expectBits(Vec3(b.tax[k], b.tay[k], b.taz[k]), r.torqueA, "wall torque a", k);
+    expectBits(Vec3(b.tbx[k], b.tby[k], b.tbz[k]), r.torqueB, "wall torque b", k);
+    expectBits(b.contactRadius[k], r.contactRadius, "wall contact radius", k);
+    expectBits(b.energy[k], r.elasticEnergy, "wall elastic energy", k);
+    expectBits(b.overlap[k], g.overlap, "wall overlap", k);
+    expectBits(b.ratio[k], g.overlap / l.ra, "wall overlap ratio", k);
+    if constexpr (T == TangentialModel::History) expectBits(Vec3(b.hx[k], b.hy[k], b.hz[k]), h, "wall spring", k);
+  }
+}
+
+template <TangentialModel T, RollingModel R>
+void expectWallBatchMatchesReferenceOnAllIsas() {
+  for (const SimdIsa isa : {SimdIsa::Baseline, SimdIsa::Avx2, SimdIsa::Avx512}) {
+    if (!isaAvailable(isa)) continue;
+    SCOPED_TRACE(isaName(isa));
+    for (const int n : {HertzBatch::kLanes, 37, 5}) {
+      SCOPED_TRACE(n);
+      compareWallBatch<T, R>(isa, n);
+    }
+  }
+}
+
+TEST(HertzBatch, WallLanesMatchReferenceBitForBit) {
+  expectWallBatchMatchesReferenceOnAllIsas<TangentialModel::History, RollingModel::Off>();
+  expectWallBatchMatchesReferenceOnAllIsas<TangentialModel::History, RollingModel::Cdt>();
+  expectWallBatchMatchesReferenceOnAllIsas<TangentialModel::NoHistory, RollingModel::Off>();
+  expectWallBatchMatchesReferenceOnAllIsas<TangentialModel::NoHistory, RollingModel::Cdt>();
 }
 
 TEST(HertzBatch, BaselineAlwaysAvailableAndBestIsAvailable) {
