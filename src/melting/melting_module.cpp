@@ -142,7 +142,7 @@ void MeltingModule::frontMelt(ParticleStore& s, int i, const thermal::ShellParam
   b.liquidEnergy += f.liquidHeat;
 }
 
-void MeltingModule::selectRemovals(const ParticleStore& s) {
+int MeltingModule::selectRemovals(const ParticleStore& s) {
   doomed_.clear();
   thermal::LocalBooks& b = heat_.localBooks();
   for (int i = 0; i < s.nOwned(); ++i)
@@ -155,6 +155,7 @@ void MeltingModule::selectRemovals(const ParticleStore& s) {
       liquidIn(i, s.mass()[i]);
       b.liquidEnergy += E;
     }
+  return static_cast<int>(doomed_.size());
 }
 
 double MeltingModule::solidificationDemand(const ParticleStore& s, int i, double convectionJ, double Tf) const {

@@ -47,7 +47,7 @@ class MeltingModule final : public Module, public thermal::PhaseChange {
                         double q, double hA, double Tf) const override;
   void frontMelt(ParticleStore& s, int i, const thermal::ShellParams& p, double* cells, int active, double latent) override;
   double meltingPoint(const ParticleStore& s, int i) const override { return Tmelt_[static_cast<std::size_t>(s.material()[i])]; }
-  void selectRemovals(const ParticleStore& s) override;
+  int selectRemovals(const ParticleStore& s) override;
   bool exemptFromPlausibility(const ParticleStore& s, int i) const override { return melts(s, i) && belowMinimum(s.radius()[i]); }
   bool solidifies() const override { return cfg_.enableLiquidSolidification; }
   double solidificationDemand(const ParticleStore& s, int i, double convectionJ, double Tf) const override;

@@ -40,8 +40,10 @@ class PhaseChange {
   virtual void frontMelt(ParticleStore& s, int i, const ShellParams& p, double* cells, int active, double latent) = 0;
 
   // After the step's heat: the remnants to delete (booked), and whether a particle's
-  // temperature is exempt from the plausibility stop (melted away this step).
-  virtual void selectRemovals(const ParticleStore& s) = 0;
+  // temperature is exempt from the plausibility stop (melted away this step). Returns how
+  // many of this rank's particles it selected: any ends the held radiative rates, whose
+  // pairs would lose a partner.
+  virtual int selectRemovals(const ParticleStore& s) = 0;
   virtual bool exemptFromPlausibility(const ParticleStore& s, int i) const = 0;
 
   // Solidification of the liquid on cold particles. Shell model: the front balance decides

@@ -262,55 +262,33 @@ void HeatModule::afterContacts(StepContext& ctx) {
 void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step, double dt,
                                     bool runStart) {
   network_.build(s, contacts_.forces());
-  const int n = s.nOwned();
-  bool evaluate = false;
-  if (radiation_) {
-    // A particle gone since the rates were held (it left the box or melted away) would
-    // leave its partners' held share of their exchange unbalanced: evaluate again.
-    if (holding_ && !runStart) {
-      const int mine = gone_ ? 1 : 0;
-      int any = 0;
-      MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm.mpi());
-      if (any) holding_ = false;
+  bool evaluate = radiation_ && (runStart ? !holding_ : evaluatesRadiation(step, radInterval_, holding_));
+  // A held step asks, in the reduction of its limits, whether a particle went since the
+  // rates were held (it left the box or melted away): its partners' held share of their
+  // exchange would be unbalanced, so the rates are evaluated again in this step.
+  const bool askGone = radiation_ && holding_ && !runStart && !evaluate;
+  double local[4] = {}, global[4] = {};
+  if (!evaluate) {
+    localLimits(s, nullptr, local);
+    local[3] = askGone && gone_ ? 0.0 : 1.0;  // any rank's 0 wins the minimum
+    MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_MIN, comm.mpi());
+    if (askGone && global[3] == 0.0) {
+      holding_ = false;
+      evaluate = true;
     }
-    evaluate = runStart ? !holding_ : evaluatesRadiation(step, radInterval_, holding_);
   }
   if (evaluate) {
-    // Under a liquid's level a surface does not radiate: the liquid around it is opaque.
-    const bool immersed = surroundings_ && surroundings_->active();
-    if (immersed) {
-      dry_.resize(static_cast<std::size_t>(s.size()));
-      for (int i = 0; i < s.size(); ++i) dry_[static_cast<std::size_t>(i)] = surroundings_->dryFraction(s, i);
-    }
-    radiation_->setDryShares(immersed ? dry_.data() : nullptr);
-    radiation_->build(s, comm, list, contacts_.forces());
-    // The rates of the first heat sub-step come with the conductances (same temperatures).
-    const std::size_t nl = static_cast<std::size_t>(s.size());
-    radQ_.assign(nl, 0.0);
-    radLost_.resize(static_cast<std::size_t>(n));
-    radG_.resize(nl);
-    radiation_->heatRates(s, s.col<double>(fT_), radQ_.data(), radLost_.data(), radG_.data());
-    radFresh_ = true;
+    evaluateRadiation(s, comm, list);
+    localLimits(s, radG_.data(), local);
+    MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_MIN, comm.mpi());
   }
-  // Explicit limits of this step's network: with the radiation evaluated now, without it,
-  // and of radiation alone (for holding it); half of a limit keeps the decay monotone.
-  const std::vector<double>& sumH = network_.sumH();
-  double limit[3] = {kInf, kInf, kInf};
-  for (int i = 0; i < n; ++i) {
-    const double c = outerCapacity(s, i), hc = sumH[static_cast<std::size_t>(i)];
-    const double hr = evaluate ? radG_[static_cast<std::size_t>(i)] : 0.0;
-    if (hc + hr > 0) limit[0] = std::min(limit[0], c / (hc + hr));
-    if (hc > 0) limit[1] = std::min(limit[1], c / hc);
-    if (hr > 0) limit[2] = std::min(limit[2], c / hr);
-  }
-  double glimit[3];
-  MPI_Allreduce(limit, glimit, 3, MPI_DOUBLE, MPI_MIN, comm.mpi());
-  lastLimit_ = glimit[0];
+  lastLimit_ = global[0];
   if (evaluate && !runStart) {
     // Held over the interval while that is stable; else evaluated every (sub-)step.
-    holding_ = radInterval_ > 1 && radiationIntervalStable(radInterval_, dt, glimit[2]);
+    holding_ = radInterval_ > 1 && radiationIntervalStable(radInterval_, dt, global[2]);
     gone_ = false;
     if (holding_) {
+      const int n = s.nOwned();
       double* held = s.col<double>(fRadHeld_);
       for (int i = 0; i < n; ++i) {
         held[2 * static_cast<std::size_t>(i)] = radQ_[static_cast<std::size_t>(i)];
@@ -319,7 +297,38 @@ void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const Neighbor
     }
   }
   // Held rates are a fixed source of the sub-steps: only conduction limits them.
-  if (holding_) lastLimit_ = glimit[1];
+  if (holding_) lastLimit_ = global[1];
+}
+
+void HeatModule::evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list) {
+  // Under a liquid's level a surface does not radiate: the liquid around it is opaque.
+  const bool immersed = surroundings_ && surroundings_->active();
+  if (immersed) {
+    dry_.resize(static_cast<std::size_t>(s.size()));
+    for (int i = 0; i < s.size(); ++i) dry_[static_cast<std::size_t>(i)] = surroundings_->dryFraction(s, i);
+  }
+  radiation_->setDryShares(immersed ? dry_.data() : nullptr);
+  radiation_->build(s, comm, list, contacts_.forces());
+  // The rates of the first heat sub-step come with the conductances (same temperatures).
+  const std::size_t nl = static_cast<std::size_t>(s.size());
+  radQ_.assign(nl, 0.0);
+  radLost_.resize(static_cast<std::size_t>(s.nOwned()));
+  radG_.resize(nl);
+  radiation_->heatRates(s, s.col<double>(fT_), radQ_.data(), radLost_.data(), radG_.data());
+  radFresh_ = true;
+}
+
+void HeatModule::localLimits(const ParticleStore& s, const double* radG, double limit[3]) const {
+  // Half of a limit keeps the decay monotone.
+  const std::vector<double>& sumH = network_.sumH();
+  limit[0] = limit[1] = limit[2] = kInf;
+  for (int i = 0; i < s.nOwned(); ++i) {
+    const double c = outerCapacity(s, i), hc = sumH[static_cast<std::size_t>(i)];
+    const double hr = radG ? radG[static_cast<std::size_t>(i)] : 0.0;
+    if (hc + hr > 0) limit[0] = std::min(limit[0], c / (hc + hr));
+    if (hc > 0) limit[1] = std::min(limit[1], c / hc);
+    if (hr > 0) limit[2] = std::min(limit[2], c / hr);
+  }
 }
 
 void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
@@ -334,16 +343,6 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
   const std::vector<FieldId> tField{fT_};
   double* T = s.col<double>(fT_);
   if (surroundings_) surroundings_->beginStep(s);
-  if (holding_) {
-    // The held rates, for every sub-step of this step.
-    const double* held = s.col<double>(fRadHeld_);
-    radQ_.resize(static_cast<std::size_t>(n));
-    radLost_.resize(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) {
-      radQ_[static_cast<std::size_t>(i)] = held[2 * static_cast<std::size_t>(i)];
-      radLost_[static_cast<std::size_t>(i)] = held[2 * static_cast<std::size_t>(i) + 1];
-    }
-  }
   for (int sub = 0; sub < nsub; ++sub) {
     if (sub > 0) comm.updateGhosts(s, tField);
     network_.heatRates(s, s.col<double>(fT_), s.col<double>(fSource_));
@@ -356,9 +355,22 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
       radiation_->heatRates(s, T, radQ_.data(), radLost_.data());
     }
     radFresh_ = false;
+    // Particle i's radiative rates, in and lost, at radIn[k i] and radLost[k i]: the held ones
+    // straight from the particles' field (the two side by side), else this sub-step's.
+    const double* radIn = nullptr;
+    const double* radLost = nullptr;
+    std::size_t k = 1;
+    if (radiation_ && holding_) {
+      radIn = s.col<double>(fRadHeld_);
+      radLost = radIn + 1;
+      k = 2;
+    } else if (radiation_) {
+      radIn = radQ_.data();
+      radLost = radLost_.data();
+    }
     for (int i = 0; i < n; ++i) {
       if (s.mass()[i] <= 0) continue;  // melted away in an earlier sub-step; removed below
-      const double q = qAll[static_cast<std::size_t>(i)] + (radiation_ ? radQ_[static_cast<std::size_t>(i)] : 0.0);
+      const double q = qAll[static_cast<std::size_t>(i)] + (radIn ? radIn[k * static_cast<std::size_t>(i)] : 0.0);
       const double hA = convectionHA(s, i);
       const double Tf = fluidTemperatureAt(i);
       double conv = 0;
@@ -403,16 +415,13 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
       }
       books_.heatIn += h * ext[static_cast<std::size_t>(i)];
       books_.wallHeat += h * network_.wallHeat()[static_cast<std::size_t>(i)];
-      if (radiation_) books_.radiated += h * radLost_[static_cast<std::size_t>(i)];
+      if (radLost) books_.radiated += h * radLost[k * static_cast<std::size_t>(i)];
       bookConvection(i, conv);
     }
   }
   // Remnants below the threshold join the liquid of their cells (before the cells' exchange).
-  if (phase_) phase_->selectRemovals(s);
-  // A remnant selected for removal (the rule selectRemovals applies) ends the held rates.
-  if (phase_ && holding_)
-    for (int i = 0; i < n; ++i)
-      if (s.mass()[i] <= 0 || phase_->exemptFromPlausibility(s, i)) gone_ = true;
+  // A remnant selected ends the held rates.
+  if (phase_ && phase_->selectRemovals(s) > 0) gone_ = true;
   // Solidification from the cells and the exact exchange of this step's cell contributions.
   if (surroundings_) surroundings_->endStep(s, comm);
   if (phase_ && shell() && phase_->solidifies()) phase_->settleFreezing(s);

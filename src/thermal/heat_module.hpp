@@ -107,6 +107,12 @@ class HeatModule final : public Module {
  private:
   double outerCapacity(const ParticleStore& s, int i) const;  // of the cell contacts heat
   void checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt);
+  // The radiative rates and conductances at the current temperatures (collective: the
+  // network's build exchanges with the other ranks).
+  void evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list);
+  // This rank's explicit limits of the network (min C / sum H, s): [0] with the radiative
+  // conductances radG (nullptr: none), [1] without them, [2] of radiation alone.
+  void localLimits(const ParticleStore& s, const double* radG, double limit[3]) const;
   void checkExplicitShells(const ParticleStore& s, MPI_Comm comm, double dt) const;
   void bookConvection(int i, double joules);
 
