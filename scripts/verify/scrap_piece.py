@@ -10,7 +10,8 @@ Case (the bath scene's parameters): a fixed steel sphere R0 = 20 mm (rho 7800, k
 L 2.7e5 J/kg, Tm 1800 K) at T0 = 300 K, immersed at once in its melt held at 1900 K, h =
 20000 W/(m^2 K) (Bi = h R0 / k = 13.3), the melt removed at once. No radiation and no
 contacts: the reference problem of stefan_sphere.py exactly. Reference: Richardson value of
-n = 100, 200 cells of stefan_sphere.py; the full study also prints its ladder n = 50 .. 400
+n = 100, 200 cells of stefan_sphere.py at time-step factors 1/2 and 1/4, the same in --quick
+as in the full study; the full study also prints its ladder n = 50 .. 400
 (every quantity's Richardson value must move by <= 1e-4 relative between the last two
 pairs, t_smax, the time of a flat maximum, by <= 1e-3).
 Measured from each run's log (interval t_gone / 8000):
@@ -67,7 +68,9 @@ def params():
 
 
 def reference(check):
-    """Richardson values of n = 100, 200; with check, the ladder n = 50 .. 400 and its bands."""
+    """Richardson values of n = 100, 200 (time-step factors 1/2, 1/4: the second and third rungs
+    of the ladder n = 50 .. 400, so --quick measures against the same reference as the full
+    study); with check, the whole ladder and its bands."""
     p = params()
     broken = []
     if check:
@@ -82,7 +85,7 @@ def reference(check):
                 broken.append(f"reference {k}: Richardson error {rel:.1e} > {tol:g}")
         rs = rs[1:3]
     else:
-        rs = ref.ladder(p, 100, 2)
+        rs = [ref.solve(p, n=50 * 2 ** j, kappa=2.0 ** -j) for j in (1, 2)]
     out = {k: ref.richardson([x[k] for x in rs])["rich"] for k in ("shell_max", "t_smax", "t_back", "t50", "t_melt")}
     out["t_gone"] = out.pop("t_melt")
     return out, broken
