@@ -53,7 +53,7 @@ if command -v valgrind >/dev/null; then
     bin="$ON"; [ $v = off ] && bin="$OFF"
     note "callgrind, $v, $CG_STEPS steps"
     (cd "$WORK/cgbed" && valgrind --tool=callgrind --callgrind-out-file="$WORK/cg_$v.out" \
-       --toggle-collect='meltdem::Simulation::runSteps*' "$bin" run meltdem.in --out "$WORK/cg_$v" --quiet \
+       --toggle-collect='meltdem::StepLoop::runSteps*' "$bin" run meltdem.in --out "$WORK/cg_$v" --quiet \
        >"$WORK/cg_$v.log" 2>&1) || die "callgrind run failed ($WORK/cg_$v.log)"
     eval "ir_$v=$(sed -n 's/.*I *refs: *//p' "$WORK/cg_$v.log" | tr -d ,)"
   done
