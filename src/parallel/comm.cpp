@@ -128,6 +128,18 @@ MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, boo
   return result;
 }
 
+bool Comm::fitsCutoff(double cutoff) const {
+  for (int a = 0; a < 3; ++a) {
+    if (decomp_.periodic(a) && decomp_.length()[a] < 2 * cutoff) return false;
+    if (decomp_.grid(a) > 1) {
+      const auto& c = decomp_.cuts(a);
+      for (std::size_t k = 0; k + 1 < c.size(); ++k)
+        if (c[k + 1] - c[k] < cutoff) return false;
+    }
+  }
+  return true;
+}
+
 void Comm::checkCutoff(double cutoff) const {
   for (int a = 0; a < 3; ++a) {
     const char axis = static_cast<char>('x' + a);

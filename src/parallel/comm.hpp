@@ -63,6 +63,8 @@ class Comm {
   // The smallest subdomain width / periodic length allowed for a ghost cutoff; throws
   // RuntimeFailure with the remedy when the decomposition is too fine for it.
   void checkCutoff(double cutoff) const;
+  // Whether checkCutoff(cutoff) would pass (the same test, without the error).
+  bool fitsCutoff(double cutoff) const;
 
  private:
   struct Swap {

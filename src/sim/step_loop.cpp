@@ -105,8 +105,30 @@ void StepLoop::invalidateList() {
 }
 
 void StepLoop::rebuild(bool scheduled) {
-  invalidateList();
   ParticleStore& s = sc_.store;
+  // A rebuild outside the schedule (a simulate's start, an insertion, a removal, a balance)
+  // keeps x_rebuild, so the next scheduled rebuild comes only once a particle is half a skin
+  // from its place at the last scheduled one: up to half a skin plus its displacement d so
+  // far from where it is now. Two particles may thus close in by skin + 2 d before it, so
+  // this list takes its contact pairs within skin + 2 d (d the largest displacement of any
+  // particle), which changes which far pairs it holds, never the forces or their order.
+  // When a cutoff that large does not fit the decomposition (a thin subdomain or periodic
+  // box), the rebuild is taken as a scheduled one instead.
+  double extra = 0;
+  if (!scheduled) {
+    const Vec3* x = s.x();
+    const Vec3* xref = s.col<Vec3>(sc_.fXRef);
+    double local = 0, global = 0;
+    for (int i = 0; i < s.nOwned(); ++i) local = std::max(local, (x[i] - xref[i]).squaredNorm());
+    MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_MAX, sc_.mpi);
+    extra = 2 * (std::sqrt(global) + sc_.radiusGrowth);
+    const double rmax = sc_.maxRadius();
+    if (extra > 0 && !sc_.comm->fitsCutoff(2 * rmax + std::max(listReach(rmax), sc_.skinUsed + extra))) {
+      scheduled = true;
+      extra = 0;
+    }
+  }
+  invalidateList();
   const MigrateResult lost = sc_.comm->migrate(s, &sc_.history, scheduled, [&](int i) {
     for (auto& m : sc_.modules) m->particleLeaving(s, i);
   });
@@ -137,15 +159,16 @@ void StepLoop::rebuild(bool scheduled) {
       lostReported_ = true;
     }
   }
-  // The list holds every pair within contact + skin, and in its far pairs those farther
-  // when a module's pairs interact apart (radiation): the rebuild rule stays the skin's.
   const double rmax = sc_.maxRadius();
-  double reach = sc_.skinUsed;
-  for (auto& m : sc_.modules) reach = std::max(reach, sc_.skinUsed + m->listReach(rmax));
+  const double reach = listReach(rmax);
   sc_.cutoff = 2 * rmax + reach;
   sc_.comm->checkCutoff(sc_.cutoff);
+  // The contact pairs' skin, and the ghosts and bins that reach it (the order's grid below
+  // keeps the schedule's cutoff).
+  const double contactSkin = sc_.skinUsed + extra;
+  const double listCut = 2 * rmax + std::max(reach, contactSkin);
   const Decomposition& d = sc_.comm->decomposition();
-  const Vec3 lo = d.subLo() - Vec3::Constant(sc_.cutoff), hi = d.subHi() + Vec3::Constant(sc_.cutoff);
+  const Vec3 lo = d.subLo() - Vec3::Constant(listCut), hi = d.subHi() + Vec3::Constant(listCut);
   // The canonical order's grid: the global box and the global cutoff, so the order (and the
   // summation order of every particle's contacts) is the same on any rank count.
   // Taken from x_rebuild, which only a scheduled rebuild moves: the order then depends on
@@ -157,11 +180,19 @@ void StepLoop::rebuild(bool scheduled) {
     sc_.radiusGrowth = 0;
   }
   s.permuteOwned(NeighborList::spatialOrder(s, order, s.col<Vec3>(sc_.fXRef)));
-  sc_.comm->exchangeGhosts(s, sc_.cutoff);
-  sc_.list.build(s, sc_.skinUsed, lo, hi, sc_.cutoff, order, s.col<Vec3>(sc_.fXRef), reach);
+  sc_.comm->exchangeGhosts(s, listCut);
+  sc_.list.build(s, contactSkin, lo, hi, listCut, order, s.col<Vec3>(sc_.fXRef), std::max(reach, contactSkin));
   for (auto& m : sc_.modules) m->afterListBuilt(s, sc_.list, sc_.history, sc_.skinUsed);
   sc_.listValid = true;
   ++sc_.rebuilds;
+}
+
+double StepLoop::listReach(double rmax) const {
+  // The list holds every pair within contact + skin, and in its far pairs those farther
+  // when a module's pairs interact apart (radiation): the rebuild rule stays the skin's.
+  double reach = sc_.skinUsed;
+  for (const auto& m : sc_.modules) reach = std::max(reach, sc_.skinUsed + m->listReach(rmax));
+  return reach;
 }
 
 void StepLoop::removeRetired() {

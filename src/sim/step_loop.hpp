@@ -35,6 +35,9 @@ class StepLoop {
   // clock). Otherwise a silent rebuild that leaves every particle's bits and the rebuild
   // schedule untouched, so runs split by simulate commands or restarts stay bitwise equal.
   void rebuild(bool scheduled);
+  // Beyond the contact (2 x radius), how far the list reaches: the skin, or more for a
+  // module whose pairs interact apart.
+  double listReach(double rmax) const;
 
   std::optional<std::int64_t> stopAtStep;
   std::int64_t stepsLeftInCommand = 0;  // of the simulate being executed
