@@ -10,6 +10,7 @@
 #include <map>
 
 #include "support/deck_runner.hpp"
+#include "test_temperature_support.hpp"
 
 using namespace meltdem;
 
@@ -32,27 +33,6 @@ const char* kDeck =
     "simulation_timestep 2e-5\n"
     "simulate time_steps 10000\n";
 
-// Temperatures by id, gathered on rank 0 of comm.
-std::map<std::int64_t, double> temperatures(MPI_Comm comm, const Simulation& sim) {
-  const auto& p = sim.particles();
-  const double* T = p.col<double>(p.registry().find("temperature"));
-  std::vector<double> local;
-  for (int i = 0; i < p.nOwned(); ++i) {
-    local.push_back(static_cast<double>(p.id()[i]));
-    local.push_back(T[i]);
-  }
-  int size = 1, n = static_cast<int>(local.size());
-  MPI_Comm_size(comm, &size);
-  std::vector<int> counts(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (int r = 0; r < size; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-  std::vector<double> all(static_cast<std::size_t>(total));
-  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
-  std::map<std::int64_t, double> out;
-  for (std::size_t k = 0; k + 1 < all.size(); k += 2) out[static_cast<std::int64_t>(all[k])] = all[k + 1];
-  return out;
-}
 }  // namespace
 
 TEST(HeatMpi, InsulatedBedConservesEnergyAndMatchesOneRank) {
@@ -71,16 +51,5 @@ TEST(HeatMpi, InsulatedBedConservesEnergyAndMatchesOneRank) {
   EXPECT_GE(b.minT, 300.0);
   EXPECT_LE(b.maxT, 500.0);
 
-  const auto parallel = temperatures(MPI_COMM_WORLD, *sim);
-  int same = 1;
-  if (rank == 0) {
-    auto serial = testsupport::runDeck(kDeck, {}, MPI_COMM_SELF);
-    const auto ref = temperatures(MPI_COMM_SELF, *serial);
-    same = ref.size() == parallel.size() && std::equal(ref.begin(), ref.end(), parallel.begin(), [](const auto& x, const auto& y) {
-             return x.first == y.first && std::memcmp(&x.second, &y.second, sizeof(double)) == 0;
-           });
-    EXPECT_EQ(sim->summary().checksum, serial->summary().checksum);
-  }
-  MPI_Bcast(&same, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  EXPECT_TRUE(same) << "temperatures differ from the one-rank run";
+  heattest::expectTemperaturesOfOneRank(*sim, kDeck);
 }

@@ -1,0 +1,63 @@
+#pragma once
+// Shared by the MPI heat tests: the temperatures of a run by particle id, gathered from every
+// rank, and the check that a run on several ranks ends with the bits of the same deck on one.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "support/deck_runner.hpp"
+
+namespace meltdem::heattest {
+
+// Temperatures by id, gathered on every rank of comm.
+inline std::map<std::int64_t, double> temperatures(MPI_Comm comm, const Simulation& sim) {
+  const auto& p = sim.particles();
+  const double* T = p.col<double>(p.registry().find("temperature"));
+  std::vector<double> local;
+  for (int i = 0; i < p.nOwned(); ++i) {
+    local.push_back(static_cast<double>(p.id()[i]));
+    local.push_back(T[i]);
+  }
+  int size = 1, n = static_cast<int>(local.size());
+  MPI_Comm_size(comm, &size);
+  std::vector<int> counts(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  int total = 0;
+  for (int r = 0; r < size; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
+  std::vector<double> all(static_cast<std::size_t>(total));
+  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  std::map<std::int64_t, double> out;
+  for (std::size_t k = 0; k + 1 < all.size(); k += 2) out[static_cast<std::int64_t>(all[k])] = all[k + 1];
+  return out;
+}
+
+// The same ids with the same temperatures, bit for bit.
+inline bool sameBits(const std::map<std::int64_t, double>& a, const std::map<std::int64_t, double>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](const auto& x, const auto& y) {
+           return x.first == y.first && std::memcmp(&x.second, &y.second, sizeof(double)) == 0;
+         });
+}
+
+// `sim` ran `deck` on MPI_COMM_WORLD: rank 0 runs it again alone, and the checksums and
+// every temperature must agree to the bit (collective).
+inline void expectTemperaturesOfOneRank(const Simulation& sim, const std::string& deck) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const auto parallel = temperatures(MPI_COMM_WORLD, sim);
+  int same = 1;
+  if (rank == 0) {
+    auto serial = testsupport::runDeck(deck, {}, MPI_COMM_SELF);
+    same = sameBits(temperatures(MPI_COMM_SELF, *serial), parallel);
+    EXPECT_EQ(sim.summary().checksum, serial->summary().checksum);
+  }
+  MPI_Bcast(&same, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  EXPECT_TRUE(same) << "temperatures differ from the one-rank run";
+}
+
+}  // namespace meltdem::heattest
