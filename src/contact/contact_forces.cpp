@@ -112,54 +112,72 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
       std::fill_n(bt.fixedA, kLanes, 0.0);
       std::fill_n(bt.fixedB, kLanes, 0.0);
     }
-    // Without periodic boundaries every image shift is 0: the loop skips adding them (the
-    // same choice on every rank, made from the deck).
+    // A chunk of list pairs at a time: first which of them touch, without a branch on it
+    // (about half do, in no order a branch predictor could learn), then the touching ones
+    // into lanes, in list order, their positions still in L1. Without periodic boundaries
+    // every image shift is 0: the loop skips adding them (the same choice on every rank,
+    // made from the deck).
+    constexpr std::size_t kChunk = 256;
+    int hit[kChunk];
     auto gather = [&](auto shifted) {
-      for (std::size_t p = 0; p < np; ++p) {
-        const int a = pr[p].a, b = pr[p].b;
+      auto offset = [&](int a, int b) {
         Vec3 d = x[a] - x[b];
         if constexpr (decltype(shifted)::value) d += sh[a] - sh[b];
-        const double rsum = rad[a] + rad[b];
-        if (d.squaredNorm() >= rsum * rsum) {
-          if (touch[p]) {
+        return d;
+      };
+      for (std::size_t p0 = 0; p0 < np; p0 += kChunk) {
+        const std::size_t p1 = std::min(np, p0 + kChunk);
+        int nh = 0;
+        for (std::size_t p = p0; p < p1; ++p) {
+          const int a = pr[p].a, b = pr[p].b;
+          const double rsum = rad[a] + rad[b];
+          const bool on = offset(a, b).squaredNorm() < rsum * rsum;
+          hit[nh] = static_cast<int>(p);
+          nh += on ? 1 : 0;
+          // A pair that stopped touching drops its spring (rare: a well-predicted branch).
+          if ((static_cast<unsigned>(touch[p] != 0) & static_cast<unsigned>(!on)) != 0) {
             hist[p].setZero();
             touch[p] = 0;
           }
-          continue;
         }
-        const int k = nb++;
-        lane[k] = static_cast<int>(p);
-        bt.dx[k] = d.x();
-        bt.dy[k] = d.y();
-        bt.dz[k] = d.z();
-        bt.ra[k] = rad[a];
-        bt.rb[k] = rad[b];
-        bt.ma[k] = m[a];
-        bt.mb[k] = m[b];
-        if (anyFixed) {
-          bt.fixedA[k] = fixed[a] != 0 ? 1.0 : 0.0;
-          bt.fixedB[k] = fixed[b] != 0 ? 1.0 : 0.0;
+        for (int h = 0; h < nh; ++h) {
+          const auto p = static_cast<std::size_t>(hit[h]);
+          const int a = pr[p].a, b = pr[p].b;
+          const Vec3 d = offset(a, b);
+          const int k = nb++;
+          lane[k] = static_cast<int>(p);
+          bt.dx[k] = d.x();
+          bt.dy[k] = d.y();
+          bt.dz[k] = d.z();
+          bt.ra[k] = rad[a];
+          bt.rb[k] = rad[b];
+          bt.ma[k] = m[a];
+          bt.mb[k] = m[b];
+          if (anyFixed) {
+            bt.fixedA[k] = fixed[a] != 0 ? 1.0 : 0.0;
+            bt.fixedB[k] = fixed[b] != 0 ? 1.0 : 0.0;
+          }
+          bt.vax[k] = v[a].x();
+          bt.vay[k] = v[a].y();
+          bt.vaz[k] = v[a].z();
+          bt.vbx[k] = v[b].x();
+          bt.vby[k] = v[b].y();
+          bt.vbz[k] = v[b].z();
+          bt.wax[k] = w[a].x();
+          bt.way[k] = w[a].y();
+          bt.waz[k] = w[a].z();
+          bt.wbx[k] = w[b].x();
+          bt.wby[k] = w[b].y();
+          bt.wbz[k] = w[b].z();
+          if (!oneMaterial)
+            bt.setParams(k, contact::lawParams<N>(mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]))));
+          if constexpr (T == cmd::TangentialModel::History) {
+            bt.hx[k] = hist[p].x();
+            bt.hy[k] = hist[p].y();
+            bt.hz[k] = hist[p].z();
+          }
+          if (nb == kLanes) flush();
         }
-        bt.vax[k] = v[a].x();
-        bt.vay[k] = v[a].y();
-        bt.vaz[k] = v[a].z();
-        bt.vbx[k] = v[b].x();
-        bt.vby[k] = v[b].y();
-        bt.vbz[k] = v[b].z();
-        bt.wax[k] = w[a].x();
-        bt.way[k] = w[a].y();
-        bt.waz[k] = w[a].z();
-        bt.wbx[k] = w[b].x();
-        bt.wby[k] = w[b].y();
-        bt.wbz[k] = w[b].z();
-        if (!oneMaterial)
-          bt.setParams(k, contact::lawParams<N>(mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]))));
-        if constexpr (T == cmd::TangentialModel::History) {
-          bt.hx[k] = hist[p].x();
-          bt.hy[k] = hist[p].y();
-          bt.hz[k] = hist[p].z();
-        }
-        if (nb == kLanes) flush();
       }
     };
     if (imageShifts_) gather(std::true_type{});
