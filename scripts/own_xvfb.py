@@ -34,7 +34,9 @@ def own_display(timeout=120):
     display = 200 + os.getpid() % 500
     while os.path.exists(f"/tmp/.X{display}-lock"):
         display += 1
-    xvfb = subprocess.Popen(["Xvfb", f":{display}", "-screen", "0", "1600x1200x24", "-nolisten", "tcp"],
+    # -noreset: by default Xvfb resets when its last client leaves, as the readiness probe
+    # below does; a client connecting during that reset (slow on a loaded machine) is refused.
+    xvfb = subprocess.Popen(["Xvfb", f":{display}", "-screen", "0", "1600x1200x24", "-nolisten", "tcp", "-noreset"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         deadline = time.monotonic() + timeout
