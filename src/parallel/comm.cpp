@@ -128,19 +128,7 @@ MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, boo
   return result;
 }
 
-bool Comm::fitsCutoff(double cutoff) const {
-  for (int a = 0; a < 3; ++a) {
-    if (decomp_.periodic(a) && decomp_.length()[a] < 2 * cutoff) return false;
-    if (decomp_.grid(a) > 1) {
-      const auto& c = decomp_.cuts(a);
-      for (std::size_t k = 0; k + 1 < c.size(); ++k)
-        if (c[k + 1] - c[k] < cutoff) return false;
-    }
-  }
-  return true;
-}
-
-void Comm::checkCutoff(double cutoff) const {
+std::string Comm::cutoffMisfit(double cutoff) const {
   for (int a = 0; a < 3; ++a) {
     const char axis = static_cast<char>('x' + a);
     const double len = decomp_.length()[a];
@@ -149,7 +137,7 @@ void Comm::checkCutoff(double cutoff) const {
       m << "the periodic box is " << len << " m long in " << axis << ", less than twice the "
         << "interaction cutoff (" << cutoff << " m = 2 x largest radius + skin); enlarge the "
         << "domain in " << axis << " or use smaller particles";
-      throw RuntimeFailure(m.str());
+      return m.str();
     }
     if (decomp_.grid(a) > 1) {
       const auto& c = decomp_.cuts(a);
@@ -159,11 +147,16 @@ void Comm::checkCutoff(double cutoff) const {
           m << "a subdomain is " << (c[k + 1] - c[k]) << " m thin in " << axis
             << ", less than the interaction cutoff (" << cutoff << " m); use fewer ranks along "
             << axis << " (processors command) or fewer MPI ranks";
-          throw RuntimeFailure(m.str());
+          return m.str();
         }
       }
     }
   }
+  return {};
+}
+
+void Comm::checkCutoff(double cutoff) const {
+  if (const std::string misfit = cutoffMisfit(cutoff); !misfit.empty()) throw RuntimeFailure(misfit);
 }
 
 void Comm::exchangeGhosts(ParticleStore& store, double cutoff) {

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "parallel/decomposition.hpp"
@@ -64,9 +65,11 @@ class Comm {
   // RuntimeFailure with the remedy when the decomposition is too fine for it.
   void checkCutoff(double cutoff) const;
   // Whether checkCutoff(cutoff) would pass (the same test, without the error).
-  bool fitsCutoff(double cutoff) const;
+  bool fitsCutoff(double cutoff) const { return cutoffMisfit(cutoff).empty(); }
 
  private:
+  // Why the decomposition is too fine for a ghost cutoff, with the remedy ("" when it fits).
+  std::string cutoffMisfit(double cutoff) const;
   struct Swap {
     int axis = 0, dir = 0;
     int sendRank = -1, recvRank = -1;
