@@ -23,50 +23,24 @@ ContactForces::ContactForces(const MaterialTable& materials, WallList walls, boo
   });
 }
 
-template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
-void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, double dt) {
-  const auto& pairs = list.pairs();
-  const std::size_t np = pairs.size();
-  pairHistory_.resize(np, Vec3::Zero());
-  pairTouch_.resize(np, 0);
-  // Raw pointers and local accumulators: the char stores to `touch` may alias anything, so
-  // members and vector internals would otherwise be reloaded after each of them.
-  const NeighborList::Pair* pr = pairs.data();
-  Vec3* hist = pairHistory_.data();
-  char* touch = pairTouch_.data();
-  TouchingPair* tp = touching_.data();
-  // The touching list grows to the largest touching count seen plus a quarter (about half
-  // the list pairs touch in a settled bed; sizing it to the list cost 24 bytes per pair).
-  auto room = [&](std::size_t used, std::size_t more) {
-    const std::size_t need = used + more;
-    if (touching_.size() >= need) return;
-    touching_.reserve(need + need / 4);
-    touching_.resize(touching_.capacity());
-    tp = touching_.data();
-  };
-  std::size_t nt = 0;
-  const Vec3* x = store.x();
-  const Vec3* sh = store.shift();
-  const Vec3* v = store.v();
-  const Vec3* w = store.omega();
-  const double* rad = store.radius();
-  const double* m = store.mass();
-  const std::int64_t* mat = store.material();
-  const std::int64_t* fixed = store.fixedFlag();
-  const std::int64_t* id = store.id();
-  const int nOwned = store.nOwned();
-  // Forces go straight into both ends, ghosts included (their sums are never read): the
-  // list order makes each particle's sum run over its partners in canonical order.
-  Vec3* f = store.force();
-  Vec3* t = store.torque();
-  std::fill_n(f, store.size(), Vec3::Zero());
-  std::fill_n(t, store.size(), Vec3::Zero());
-  double maxRatio = stats_.maxOverlapRatio, energy = 0;
-  std::int64_t maxA = stats_.maxOverlapIdA, maxB = stats_.maxOverlapIdB, contacts = 0;
-  // Adds one evaluated contact to both ends and the books, in list order.
-  auto book = [&](std::size_t p, int a, int b, const Vec3& force, const Vec3& torqueA,
-                  const Vec3& torqueB, double overlap, double ratio, double contactRadius,
-                  double elastic) {
+namespace {
+
+// Adds evaluated pair contacts to both ends and the books, in list order. Forces go
+// straight into both ends, ghosts included (their sums are never read): the list order
+// makes each particle's sum run over its partners in canonical order.
+struct PairBooks {
+  Vec3* f;
+  Vec3* t;
+  char* touch;
+  ContactForces::TouchingPair* tp;
+  const std::int64_t* id;
+  int nOwned;
+  std::size_t nt;
+  double maxRatio, energy;
+  std::int64_t maxA, maxB, contacts;
+
+  void add(std::size_t p, int a, int b, const Vec3& force, const Vec3& torqueA, const Vec3& torqueB, double overlap,
+           double ratio, double contactRadius, double elastic) {
     touch[p] = 1;
     f[a] += force;
     t[a] += torqueA;
@@ -82,7 +56,48 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     // A pair with a ghost is computed on two ranks: each books half of it.
     energy += (both ? 1.0 : 0.5) * elastic;
     contacts += both ? 2 : 1;
+  }
+};
+
+}  // namespace
+
+template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
+void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, double dt) {
+  const auto& pairs = list.pairs();
+  const std::size_t np = pairs.size();
+  pairHistory_.resize(np, Vec3::Zero());
+  pairTouch_.resize(np, 0);
+  // Raw pointers, and copies of them and of the books in the hot loops: the char stores to
+  // `touch` may alias anything a pointer reaches (members, vector internals, variables the
+  // lambdas capture), which would otherwise be reloaded after each of them.
+  const NeighborList::Pair* pr = pairs.data();
+  Vec3* hist = pairHistory_.data();
+  char* touch = pairTouch_.data();
+  TouchingPair* tp = touching_.data();
+  // The touching list grows to the largest touching count seen plus a quarter (about half
+  // the list pairs touch in a settled bed; sizing it to the list cost 24 bytes per pair).
+  auto room = [&](std::size_t used, std::size_t more) {
+    const std::size_t need = used + more;
+    if (touching_.size() >= need) return;
+    touching_.reserve(need + need / 4);
+    touching_.resize(touching_.capacity());
+    tp = touching_.data();
   };
+  const Vec3* x = store.x();
+  const Vec3* sh = store.shift();
+  const Vec3* v = store.v();
+  const Vec3* w = store.omega();
+  const double* rad = store.radius();
+  const double* m = store.mass();
+  const std::int64_t* mat = store.material();
+  const std::int64_t* fixed = store.fixedFlag();
+  const std::int64_t* id = store.id();
+  Vec3* f = store.force();
+  Vec3* t = store.torque();
+  std::fill_n(f, store.size(), Vec3::Zero());
+  std::fill_n(t, store.size(), Vec3::Zero());
+  PairBooks books{f, t, touch, tp, id, store.nOwned(), 0, stats_.maxOverlapRatio, 0, stats_.maxOverlapIdA,
+                  stats_.maxOverlapIdB, 0};
   if constexpr (N == cmd::NormalModel::Hertz) {
     // Touching pairs are gathered into SIMD lanes, evaluated a batch at a time, and booked
     // in list order: the same sums, in the same order, as one pair at a time.
@@ -92,15 +107,21 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     int nb = 0;
     auto flush = [&] {
       contact::hertzBatch<T, R>(bt, nb, dt);
-      room(nt, static_cast<std::size_t>(nb));
+      room(books.nt, static_cast<std::size_t>(nb));
+      books.tp = tp;
+      // A copy no pointer reaches: the char stores to `touch` cannot alias it.
+      PairBooks bk = books;
+      const NeighborList::Pair* const lpr = pr;
+      Vec3* const lhist = hist;
       for (int k = 0; k < nb; ++k) {
         const auto p = static_cast<std::size_t>(lane[k]);
-        const int a = pr[p].a, b = pr[p].b;
-        if constexpr (T == cmd::TangentialModel::History) hist[p] = Vec3(bt.hx[k], bt.hy[k], bt.hz[k]);
-        book(p, a, b, Vec3(bt.fx[k], bt.fy[k], bt.fz[k]), Vec3(bt.tax[k], bt.tay[k], bt.taz[k]),
-             Vec3(bt.tbx[k], bt.tby[k], bt.tbz[k]), bt.overlap[k], bt.ratio[k],
-             bt.contactRadius[k], bt.energy[k]);
+        const int a = lpr[p].a, b = lpr[p].b;
+        if constexpr (T == cmd::TangentialModel::History) lhist[p] = Vec3(bt.hx[k], bt.hy[k], bt.hz[k]);
+        bk.add(p, a, b, Vec3(bt.fx[k], bt.fy[k], bt.fz[k]), Vec3(bt.tax[k], bt.tay[k], bt.taz[k]),
+               Vec3(bt.tbx[k], bt.tby[k], bt.tbz[k]), bt.overlap[k], bt.ratio[k], bt.contactRadius[k],
+               bt.energy[k]);
       }
+      books = bk;
       nb = 0;
     };
     // Lanes that every pair fills alike are filled once: the parameters of a one-material
@@ -120,61 +141,72 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     constexpr std::size_t kChunk = 256;
     int hit[kChunk];
     auto gather = [&](auto shifted) {
+      // Copies the char stores cannot alias, so they stay in registers through the loops.
+      const NeighborList::Pair* const lpr = pr;
+      const Vec3* const lx = x;
+      const Vec3* const lsh = sh;
+      const double* const lrad = rad;
+      Vec3* const lhist = hist;
+      char* const ltouch = touch;
+      const Vec3* const lv = v;
+      const Vec3* const lw = w;
+      const double* const lm = m;
+      const std::int64_t* const lfixed = fixed;
       auto offset = [&](int a, int b) {
-        Vec3 d = x[a] - x[b];
-        if constexpr (decltype(shifted)::value) d += sh[a] - sh[b];
+        Vec3 d = lx[a] - lx[b];
+        if constexpr (decltype(shifted)::value) d += lsh[a] - lsh[b];
         return d;
       };
       for (std::size_t p0 = 0; p0 < np; p0 += kChunk) {
         const std::size_t p1 = std::min(np, p0 + kChunk);
         int nh = 0;
         for (std::size_t p = p0; p < p1; ++p) {
-          const int a = pr[p].a, b = pr[p].b;
-          const double rsum = rad[a] + rad[b];
+          const int a = lpr[p].a, b = lpr[p].b;
+          const double rsum = lrad[a] + lrad[b];
           const bool on = offset(a, b).squaredNorm() < rsum * rsum;
           hit[nh] = static_cast<int>(p);
           nh += on ? 1 : 0;
           // A pair that stopped touching drops its spring (rare: a well-predicted branch).
-          if ((static_cast<unsigned>(touch[p] != 0) & static_cast<unsigned>(!on)) != 0) {
-            hist[p].setZero();
-            touch[p] = 0;
+          if ((static_cast<unsigned>(ltouch[p] != 0) & static_cast<unsigned>(!on)) != 0) {
+            lhist[p].setZero();
+            ltouch[p] = 0;
           }
         }
         for (int h = 0; h < nh; ++h) {
           const auto p = static_cast<std::size_t>(hit[h]);
-          const int a = pr[p].a, b = pr[p].b;
+          const int a = lpr[p].a, b = lpr[p].b;
           const Vec3 d = offset(a, b);
           const int k = nb++;
           lane[k] = static_cast<int>(p);
           bt.dx[k] = d.x();
           bt.dy[k] = d.y();
           bt.dz[k] = d.z();
-          bt.ra[k] = rad[a];
-          bt.rb[k] = rad[b];
-          bt.ma[k] = m[a];
-          bt.mb[k] = m[b];
+          bt.ra[k] = lrad[a];
+          bt.rb[k] = lrad[b];
+          bt.ma[k] = lm[a];
+          bt.mb[k] = lm[b];
           if (anyFixed) {
-            bt.fixedA[k] = fixed[a] != 0 ? 1.0 : 0.0;
-            bt.fixedB[k] = fixed[b] != 0 ? 1.0 : 0.0;
+            bt.fixedA[k] = lfixed[a] != 0 ? 1.0 : 0.0;
+            bt.fixedB[k] = lfixed[b] != 0 ? 1.0 : 0.0;
           }
-          bt.vax[k] = v[a].x();
-          bt.vay[k] = v[a].y();
-          bt.vaz[k] = v[a].z();
-          bt.vbx[k] = v[b].x();
-          bt.vby[k] = v[b].y();
-          bt.vbz[k] = v[b].z();
-          bt.wax[k] = w[a].x();
-          bt.way[k] = w[a].y();
-          bt.waz[k] = w[a].z();
-          bt.wbx[k] = w[b].x();
-          bt.wby[k] = w[b].y();
-          bt.wbz[k] = w[b].z();
+          bt.vax[k] = lv[a].x();
+          bt.vay[k] = lv[a].y();
+          bt.vaz[k] = lv[a].z();
+          bt.vbx[k] = lv[b].x();
+          bt.vby[k] = lv[b].y();
+          bt.vbz[k] = lv[b].z();
+          bt.wax[k] = lw[a].x();
+          bt.way[k] = lw[a].y();
+          bt.waz[k] = lw[a].z();
+          bt.wbx[k] = lw[b].x();
+          bt.wby[k] = lw[b].y();
+          bt.wbz[k] = lw[b].z();
           if (!oneMaterial)
             bt.setParams(k, contact::lawParams<N>(mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]))));
           if constexpr (T == cmd::TangentialModel::History) {
-            bt.hx[k] = hist[p].x();
-            bt.hy[k] = hist[p].y();
-            bt.hz[k] = hist[p].z();
+            bt.hx[k] = lhist[p].x();
+            bt.hy[k] = lhist[p].y();
+            bt.hz[k] = lhist[p].z();
           }
           if (nb == kLanes) flush();
         }
@@ -200,17 +232,18 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
       const contact::PairParams& pp = mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]));
       const contact::ContactResult res =
           contact::evaluateT<N, T, R>(pp, contact::contactGeom(g, v[a], v[b], w[a], w[b]), hist[p], dt);
-      room(nt, 1);
-      book(p, a, b, res.force, res.torqueA, res.torqueB, g.overlap,
-           g.overlap / std::min(rad[a], rad[b]), res.contactRadius, res.elasticEnergy);
+      room(books.nt, 1);
+      books.tp = tp;
+      books.add(p, a, b, res.force, res.torqueA, res.torqueB, g.overlap, g.overlap / std::min(rad[a], rad[b]),
+                res.contactRadius, res.elasticEnergy);
     }
   }
-  stats_.maxOverlapRatio = maxRatio;
-  stats_.maxOverlapIdA = maxA;
-  stats_.maxOverlapIdB = maxB;
-  stats_.elasticEnergy += energy;
-  stats_.contacts += contacts;
-  nTouching_ = nt;
+  stats_.maxOverlapRatio = books.maxRatio;
+  stats_.maxOverlapIdA = books.maxA;
+  stats_.maxOverlapIdB = books.maxB;
+  stats_.elasticEnergy += books.energy;
+  stats_.contacts += books.contacts;
+  nTouching_ = books.nt;
 }
 
 template <cmd::NormalModel N, cmd::TangentialModel T, cmd::RollingModel R>
