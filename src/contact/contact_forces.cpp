@@ -128,7 +128,7 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
     // scene, and the fixed flags when no local particle is fixed.
     const bool oneMaterial = mat_.count() == 1;
     if (oneMaterial) bt.setParamsAll(contact::lawParams<N>(mat_.particlePair(0, 0)));
-    const bool anyFixed = std::any_of(fixed, fixed + store.size(), [](std::int64_t q) { return q != 0; });
+    const bool anyFixed = anyFixed_;
     if (!anyFixed) {
       std::fill_n(bt.fixedA, kLanes, 0.0);
       std::fill_n(bt.fixedB, kLanes, 0.0);
@@ -328,8 +328,9 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
       nb = 0;
     };
     const bool oneMaterial = mat_.count() == 1;
+    if (oneMaterial) pp = &mat_.wallPair(0, wall.material());
     if constexpr (N == cmd::NormalModel::Hertz)
-      if (oneMaterial) bt.setParamsAll(contact::lawParams<N>(mat_.wallPair(0, wall.material())));
+      if (oneMaterial) bt.setParamsAll(contact::lawParams<N>(*pp));
     for (std::size_t h = 0; h < hitScratch_.size(); ++h) {
       const WallHit& hit = hitScratch_[h];
       const int i = cand[static_cast<std::size_t>(hit.slot)];
@@ -344,14 +345,17 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
       nowHits.key[q] = hit.key;
       nowHits.particle[q] = i;
       nowHits.overlap[q] = hit.overlap;  // fixed particles still touch (and conduct)
-      if (fixed[i] || hit.overlap <= 0) {
-        nowHits.history[q] = fixed[i] ? spring : Vec3::Zero();
-        nowHits.touch[q] = fixed[i] ? touch : 0;
+      // Without fixed particles or a second material, two columns (two cache misses per
+      // contact) are not read.
+      const bool isFixed = anyFixed_ && fixed[i] != 0;
+      if (isFixed || hit.overlap <= 0) {
+        nowHits.history[q] = isFixed ? spring : Vec3::Zero();
+        nowHits.touch[q] = isFixed ? touch : 0;
         nowHits.force[q] = Vec3::Zero();
         nowHits.torque[q] = Vec3::Zero();
         continue;
       }
-      if (mat[i] != lastMat) {
+      if (!oneMaterial && mat[i] != lastMat) {
         lastMat = mat[i];
         pp = &mat_.wallPair(static_cast<int>(mat[i]), wall.material());
       }
@@ -446,6 +450,8 @@ void ContactForces::pickWall(std::size_t k, const ParticleStore& store) {
 void ContactForces::compute(ParticleStore& store, const NeighborList& list, double dt) {
   stats_ = ContactStats{};
   stats_.wallForce.assign(walls_.size(), Vec3::Zero());
+  const std::int64_t* fixed = store.fixedFlag();
+  anyFixed_ = std::any_of(fixed, fixed + store.size(), [](std::int64_t q) { return q != 0; });
   (this->*pairFn_)(store, list, dt);
   if (!walls_.empty()) (this->*wallFn_)(store, dt);
   else wallHits_.clear();

@@ -98,6 +98,7 @@ class ContactForces {
   std::vector<char> pairTouch_;
   std::vector<TouchingPair> touching_;  // [0, nTouching_) valid; grows, never shrinks
   std::size_t nTouching_ = 0;
+  bool anyFixed_ = false;  // some local particle is fixed (set by compute for both loops)
   std::unique_ptr<contact::HertzBatch> batch_;  // SIMD lanes of the Hertz pair and wall loops
   // Per wall k: its candidates (owned indices, ascending), what the wall cached for them,
   // the margin they were picked with, and the travel a moving wall may make before a new pick.

@@ -5,7 +5,7 @@
 // a message when it is not 0: never a crash, a hang or an unbounded allocation. The
 // mutations are a fixed sequence (one seed); the test runs its cases in order for 60 s
 // (MELTDEM_FUZZ_SECONDS), at least 20, so case N is always the same file and a failure
-// reproduces by its number whatever the machine's speed.
+// reproduces by its number whatever the machine's speed (MELTDEM_FUZZ_SEED: another sequence).
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -145,7 +145,9 @@ TEST(CheckpointFuzz, MutatedCheckpointsEndWithOneTwoOrZeroNeverACrash) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   int cases = 0;
-  std::mt19937_64 rng(20261218);  // fixed: a failing case number reproduces
+  // Fixed, so that a failing case number reproduces; MELTDEM_FUZZ_SEED explores other files.
+  const char* seedEnv = std::getenv("MELTDEM_FUZZ_SEED");
+  std::mt19937_64 rng(seedEnv ? std::strtoull(seedEnv, nullptr, 10) : 20261218ull);
   auto pick = [&](std::uint64_t n) { return static_cast<std::uint64_t>(rng() % n); };
   const double extremes[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -1.0, 0.0,
                              1e308, -1e308, 5e-324, 1e12};
