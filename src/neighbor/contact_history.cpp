@@ -9,6 +9,7 @@ void ContactHistoryStore::compact() const {
   if (gone_ == 0) return;
   std::erase_if(recs_, [](const Record& r) { return r.e.partner == kGone; });  // keeps the order
   gone_ = 0;
+  indexed_ = false;
 }
 
 void ContactHistoryStore::ensureSorted() const {
@@ -20,8 +21,31 @@ void ContactHistoryStore::ensureSorted() const {
   sorted_ = true;
 }
 
+void ContactHistoryStore::buildIndex() const {
+  indexed_ = true;
+  start_.clear();
+  if (recs_.empty()) return;
+  base_ = recs_.front().id;
+  const std::int64_t span = recs_.back().id - base_ + 1;
+  // Sparse ids (a span far beyond the record count) keep the binary search.
+  if (span <= 0 || static_cast<std::uint64_t>(span) > 4 * recs_.size() + 1024) return;
+  start_.assign(static_cast<std::size_t>(span) + 1, 0);
+  std::size_t k = 0;
+  for (std::int64_t i = 0; i < span; ++i) {
+    start_[static_cast<std::size_t>(i)] = k;
+    while (k < recs_.size() && recs_[k].id == base_ + i) ++k;
+  }
+  start_[static_cast<std::size_t>(span)] = k;
+}
+
 std::pair<std::size_t, std::size_t> ContactHistoryStore::rangeOf(std::int64_t id) const {
   ensureSorted();
+  if (!indexed_) buildIndex();
+  if (!start_.empty()) {
+    if (id < base_ || id - base_ >= static_cast<std::int64_t>(start_.size()) - 1) return {0, 0};
+    const auto i = static_cast<std::size_t>(id - base_);
+    return {start_[i], start_[i + 1]};
+  }
   const auto lo = std::partition_point(recs_.begin(), recs_.end(), [&](const Record& r) { return r.id < id; });
   auto hi = lo;
   while (hi != recs_.end() && hi->id == id) ++hi;
@@ -69,7 +93,10 @@ void ContactHistoryStore::adopt(std::int64_t id, const unsigned char* data, std:
     std::memcpy(static_cast<void*>(&r.e), data + j * sizeof(HistoryEntry), sizeof(HistoryEntry));
     recs_.push_back(r);
   }
-  if (k > 0) sorted_ = false;
+  if (k > 0) {
+    sorted_ = false;
+    indexed_ = false;
+  }
 }
 
 void ContactHistoryStore::drop(std::int64_t id) {

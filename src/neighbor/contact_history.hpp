@@ -9,6 +9,9 @@
 // Storage is one flat array of 40-byte records, sorted by (id, partner) on demand (the
 // first lookup after additions): a hash map of per-particle vectors cost about twice that
 // per spring in nodes, heap blocks and capacity slack, and it is alive at every rebuild.
+// When the ids are dense (the usual case) a sorted store also keeps where each id's records
+// start, so a lookup is two loads instead of a binary search over every record: a rebuild
+// looks up every pair of the new list.
 #include <cstdint>
 #include <vector>
 
@@ -28,12 +31,14 @@ class ContactHistoryStore : public MigrationPayload {
     recs_.clear();
     sorted_ = true;
     gone_ = 0;
+    indexed_ = false;
   }
   // Room for n records (save() knows the count; avoids the slack of repeated growth).
   void reserve(std::size_t n) { recs_.reserve(n); }
   void add(std::int64_t id, std::int64_t partner, const Vec3& spring) {
     recs_.push_back({id, {partner, spring}});
     sorted_ = false;
+    indexed_ = false;
   }
   // The spring of (id, partner), or nullptr when that contact was not active. The pointer
   // is valid until the store changes.
@@ -66,9 +71,15 @@ class ContactHistoryStore : public MigrationPayload {
   void compact() const;
   void ensureSorted() const;
   std::pair<std::size_t, std::size_t> rangeOf(std::int64_t id) const;
+  void buildIndex() const;
   mutable std::vector<Record> recs_;
   mutable bool sorted_ = true;
   mutable std::size_t gone_ = 0;
+  // The records of id i are [start_[i - base_], start_[i - base_ + 1]) while indexed_;
+  // start_ stays empty when the ids are too sparse for it to pay.
+  mutable std::vector<std::size_t> start_;
+  mutable std::int64_t base_ = 0;
+  mutable bool indexed_ = false;
 };
 
 }  // namespace meltdem
