@@ -189,25 +189,10 @@ void ContactForces::pairLoop(ParticleStore& store, const NeighborList& list, dou
             bt.fixedA[k] = lfixed[a] != 0 ? 1.0 : 0.0;
             bt.fixedB[k] = lfixed[b] != 0 ? 1.0 : 0.0;
           }
-          bt.vax[k] = lv[a].x();
-          bt.vay[k] = lv[a].y();
-          bt.vaz[k] = lv[a].z();
-          bt.vbx[k] = lv[b].x();
-          bt.vby[k] = lv[b].y();
-          bt.vbz[k] = lv[b].z();
-          bt.wax[k] = lw[a].x();
-          bt.way[k] = lw[a].y();
-          bt.waz[k] = lw[a].z();
-          bt.wbx[k] = lw[b].x();
-          bt.wby[k] = lw[b].y();
-          bt.wbz[k] = lw[b].z();
+          bt.setMotion(k, lv[a], lv[b], lw[a], lw[b]);
           if (!oneMaterial)
             bt.setParams(k, contact::lawParams<N>(mat_.particlePair(static_cast<int>(mat[a]), static_cast<int>(mat[b]))));
-          if constexpr (T == cmd::TangentialModel::History) {
-            bt.hx[k] = lhist[p].x();
-            bt.hy[k] = lhist[p].y();
-            bt.hz[k] = lhist[p].z();
-          }
+          if constexpr (T == cmd::TangentialModel::History) bt.setSpring(k, lhist[p]);
           if (nb == kLanes) flush();
         }
       }
@@ -371,22 +356,9 @@ void ContactForces::wallLoop(ParticleStore& store, double dt) {
         bt.dz[b] = hit.n.z();
         bt.ra[b] = rad[i];
         bt.ma[b] = m[i];
-        bt.vax[b] = v[i].x();
-        bt.vay[b] = v[i].y();
-        bt.vaz[b] = v[i].z();
-        bt.vbx[b] = vWall.x();
-        bt.vby[b] = vWall.y();
-        bt.vbz[b] = vWall.z();
-        bt.wax[b] = w[i].x();
-        bt.way[b] = w[i].y();
-        bt.waz[b] = w[i].z();
-        bt.wbx[b] = wWall.x();
-        bt.wby[b] = wWall.y();
-        bt.wbz[b] = wWall.z();
+        bt.setMotion(b, v[i], vWall, w[i], wWall);
         if (!oneMaterial) bt.setParams(b, contact::lawParams<N>(*pp));
-        bt.hx[b] = spring.x();
-        bt.hy[b] = spring.y();
-        bt.hz[b] = spring.z();
+        bt.setSpring(b, spring);
         if (nb == contact::HertzBatch::kLanes) flush();
       } else {
         const contact::ContactGeom g = contact::contactGeom(

@@ -43,6 +43,26 @@ struct HertzBatch {
   void setParamsAll(const LawParams& p) {
     for (int k = 0; k < kLanes; ++k) setParams(k, p);
   }
+  // Lane k's velocities (linear and angular, of a and of b) and tangential spring.
+  void setMotion(int k, const Vec3& va, const Vec3& vb, const Vec3& wa, const Vec3& wb) {
+    vax[k] = va.x();
+    vay[k] = va.y();
+    vaz[k] = va.z();
+    vbx[k] = vb.x();
+    vby[k] = vb.y();
+    vbz[k] = vb.z();
+    wax[k] = wa.x();
+    way[k] = wa.y();
+    waz[k] = wa.z();
+    wbx[k] = wb.x();
+    wby[k] = wb.y();
+    wbz[k] = wb.z();
+  }
+  void setSpring(int k, const Vec3& h) {
+    hx[k] = h.x();
+    hy[k] = h.y();
+    hz[k] = h.z();
+  }
 };
 
 // Instruction sets the batch is compiled for (x86-64; elsewhere only Baseline).

@@ -15,6 +15,7 @@
 
 #include "core/errors.hpp"
 #include "files/checkpoint.hpp"
+#include "support/mpi_gather.hpp"
 #include "support/temp_dir.hpp"
 
 namespace meltdem::iotest {
@@ -111,15 +112,7 @@ inline int mismatches(ParticleStore& s) {
 
 // All ids held by the ranks of comm, sorted, on every rank.
 inline std::vector<std::int64_t> allIds(MPI_Comm comm, ParticleStore& s) {
-  int size = 1;
-  MPI_Comm_size(comm, &size);
-  int n = s.nOwned();
-  std::vector<int> counts(static_cast<std::size_t>(size)), displs(counts.size());
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (int r = 0; r < size; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-  std::vector<std::int64_t> ids(static_cast<std::size_t>(total));
-  MPI_Allgatherv(s.id(), n, MPI_INT64_T, ids.data(), counts.data(), displs.data(), MPI_INT64_T, comm);
+  std::vector<std::int64_t> ids = testsupport::gatherAll(comm, s.id(), s.nOwned());
   std::sort(ids.begin(), ids.end());
   return ids;
 }

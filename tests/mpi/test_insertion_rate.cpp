@@ -13,6 +13,7 @@
 
 #include "files/checkpoint.hpp"
 #include "support/deck_runner.hpp"
+#include "support/mpi_gather.hpp"
 
 using namespace meltdem;
 namespace fs = std::filesystem;
@@ -54,14 +55,7 @@ Gathered gatherAll(MPI_Comm comm, const Simulation& sim) {
   const auto& p = sim.particles();
   std::vector<double> local;
   for (int i = 0; i < p.nOwned(); ++i) local.insert(local.end(), {p.x()[i].x(), p.x()[i].y(), p.x()[i].z(), p.radius()[i], p.mass()[i]});
-  int size = 1, n = static_cast<int>(local.size());
-  MPI_Comm_size(comm, &size);
-  std::vector<int> counts(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (int r = 0; r < size; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-  std::vector<double> all(static_cast<std::size_t>(total));
-  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  const std::vector<double> all = meltdem::testsupport::gatherAll(comm, local);
   Gathered g;
   for (std::size_t k = 0; k + 4 < all.size(); k += 5) {
     g.x.emplace_back(all[k], all[k + 1], all[k + 2]);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/deck_runner.hpp"
+#include "support/mpi_gather.hpp"
 
 namespace meltdem::heattest {
 
@@ -24,14 +25,7 @@ inline std::map<std::int64_t, double> temperatures(MPI_Comm comm, const Simulati
     local.push_back(static_cast<double>(p.id()[i]));
     local.push_back(T[i]);
   }
-  int size = 1, n = static_cast<int>(local.size());
-  MPI_Comm_size(comm, &size);
-  std::vector<int> counts(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (int r = 0; r < size; ++r) displs[static_cast<std::size_t>(r)] = total, total += counts[static_cast<std::size_t>(r)];
-  std::vector<double> all(static_cast<std::size_t>(total));
-  MPI_Allgatherv(local.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  const std::vector<double> all = testsupport::gatherAll(comm, local);
   std::map<std::int64_t, double> out;
   for (std::size_t k = 0; k + 1 < all.size(); k += 2) out[static_cast<std::int64_t>(all[k])] = all[k + 1];
   return out;

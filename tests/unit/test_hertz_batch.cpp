@@ -196,12 +196,9 @@ void fill(HertzBatch& b, int k, const Lane& l, const PairParams& p) {
   b.dx[k] = l.d.x(); b.dy[k] = l.d.y(); b.dz[k] = l.d.z();
   b.ra[k] = l.ra; b.rb[k] = l.rb; b.ma[k] = l.ma; b.mb[k] = l.mb;
   b.fixedA[k] = l.fixedA ? 1 : 0; b.fixedB[k] = l.fixedB ? 1 : 0;
-  b.vax[k] = l.va.x(); b.vay[k] = l.va.y(); b.vaz[k] = l.va.z();
-  b.vbx[k] = l.vb.x(); b.vby[k] = l.vb.y(); b.vbz[k] = l.vb.z();
-  b.wax[k] = l.wa.x(); b.way[k] = l.wa.y(); b.waz[k] = l.wa.z();
-  b.wbx[k] = l.wb.x(); b.wby[k] = l.wb.y(); b.wbz[k] = l.wb.z();
+  b.setMotion(k, l.va, l.vb, l.wa, l.wb);
   b.setParams(k, lawParams<NormalModel::Hertz>(p));
-  b.hx[k] = l.hist.x(); b.hy[k] = l.hist.y(); b.hz[k] = l.hist.z();
+  b.setSpring(k, l.hist);
 }
 
 void expectBits(double got, double want, const char* what, int lane) {
@@ -258,16 +255,21 @@ void compareBatch(SimdIsa isa, int n) {
   }
 }
 
-template <TangentialModel T, RollingModel R>
-void expectBatchMatchesReferenceOnAllIsas() {
+// compare(isa, n) on every ISA this CPU runs, for full, vector + remainder and short batches.
+void checkOnEveryIsaAndLength(void (*compare)(SimdIsa, int)) {
   for (const SimdIsa isa : {SimdIsa::Baseline, SimdIsa::Avx2, SimdIsa::Avx512}) {
     if (!isaAvailable(isa)) continue;
     SCOPED_TRACE(isaName(isa));
-    for (const int n : {HertzBatch::kLanes, 37, 5}) {  // full, vector + remainder, short
+    for (const int n : {HertzBatch::kLanes, 37, 5}) {
       SCOPED_TRACE(n);
-      compareBatch<T, R>(isa, n);
+      compare(isa, n);
     }
   }
+}
+
+template <TangentialModel T, RollingModel R>
+void expectBatchMatchesReferenceOnAllIsas() {
+  checkOnEveryIsaAndLength(&compareBatch<T, R>);
 }
 
 TEST(HertzBatch, HistoryNoRollingMatchesReferenceBitForBit) {
@@ -323,14 +325,7 @@ void compareWallBatch(SimdIsa isa, int n) {
 
 template <TangentialModel T, RollingModel R>
 void expectWallBatchMatchesReferenceOnAllIsas() {
-  for (const SimdIsa isa : {SimdIsa::Baseline, SimdIsa::Avx2, SimdIsa::Avx512}) {
-    if (!isaAvailable(isa)) continue;
-    SCOPED_TRACE(isaName(isa));
-    for (const int n : {HertzBatch::kLanes, 37, 5}) {
-      SCOPED_TRACE(n);
-      compareWallBatch<T, R>(isa, n);
-    }
-  }
+  checkOnEveryIsaAndLength(&compareWallBatch<T, R>);
 }
 
 TEST(HertzBatch, WallLanesMatchReferenceBitForBit) {
