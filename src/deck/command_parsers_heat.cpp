@@ -27,7 +27,9 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
           {"emissivity", 1, "a number in [0, 1]"},
           {"max_relative_radius", 1, "a number >= 2 (centre distance / mean radius)"},
           {"surroundings_temperature", 1, "a temperature >= 0 (K)"},
-          {"radiation_interval", 1, "an integer in [1, 1000000] (steps)"}});
+          {"radiation_interval", 1, "an integer in [1, 1000000] (steps)"},
+          {"radiation_rays", 1, "an integer in [0, 1000000] (directions per particle)"},
+          {"refractory_walls", 1, "yes|no"}});
   cmd::EnableHeatTransfer h;
   h.loc = a.cmdLoc();
   if constexpr (!kThermal)
@@ -90,7 +92,8 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
   }
   if (auto y = a.yesNo("enable_radiation")) h.radiation = *y;
   if (!h.radiation) {
-    for (const char* k : {"emissivity", "max_relative_radius", "surroundings_temperature", "radiation_interval"})
+    for (const char* k : {"emissivity", "max_relative_radius", "surroundings_temperature", "radiation_interval",
+                          "radiation_rays", "refractory_walls"})
       a.notApplicable(k, "enable_radiation no", "add 'enable_radiation yes' to radiate");
   } else {
     h.emissivity = a.number("emissivity", Range{0, 1, false, false, "in [0, 1]", {}});
@@ -101,6 +104,8 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
       h.radiationInterval = static_cast<int>(*k);
       h.radiationIntervalLoc = a.at(*a.value("radiation_interval"));
     }
+    if (auto k = a.integer("radiation_rays", 0, 1'000'000)) h.radiationRays = static_cast<int>(*k);
+    if (auto y = a.yesNo("refractory_walls")) h.refractoryWalls = *y;
   }
   if (!c.heat) c.heat = h.loc;
   c.out.emplace_back(std::move(h));

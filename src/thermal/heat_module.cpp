@@ -196,7 +196,7 @@ void HeatModule::checkRadiationStep(const ParticleStore& s, MPI_Comm comm, doubl
 }
 
 void HeatModule::initialForces(StepContext& ctx) {
-  updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.dt, true);
+  updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.time, ctx.dt, true);
   const double lim = lastLimit_, dt = ctx.dt;
   // The count is a double until it is known to fit: ceil(dt / (lim/2)) of a conductivity of
   // 1e17 W/(m K) is beyond any int. lastLimit_ is global, so every rank refuses together.
@@ -220,29 +220,31 @@ void HeatModule::initialForces(StepContext& ctx) {
   if (radiation_ && radInterval_ > 1)
     ctx.log.info("radiation: rates held over " + std::to_string(radInterval_) + " steps (radiation_interval)");
   if (radiation_ && !holding_) {
-    // Inside a bed the neighbours should fill the view; a large share left to the
-    // surroundings there means the cutoff is too short (max_relative_radius).
+    // Inside a bed the neighbours should fill the view; a large share left to walls and
+    // the surroundings there means the cutoff is too short (max_relative_radius).
     const ParticleStore& s = ctx.store;
-    double local[2] = {0, static_cast<double>(s.nOwned())}, g[2];
+    double local[4] = {0, 0, 0, static_cast<double>(s.nOwned())}, g[4];
     double mx = 0, gmx = 0;
     for (int i = 0; i < s.nOwned(); ++i) {
-      local[0] += radiation_->surroundingsFraction(i);
-      mx = std::max(mx, radiation_->surroundingsFraction(i));
+      const ViewShares v = radiation_->viewShares(i);
+      local[0] += v.particles;
+      local[1] += v.walls;
+      local[2] += v.surroundings;
+      mx = std::max(mx, v.surroundings);
     }
-    MPI_Allreduce(local, g, 2, MPI_DOUBLE, MPI_SUM, ctx.comm.mpi());
+    MPI_Allreduce(local, g, 4, MPI_DOUBLE, MPI_SUM, ctx.comm.mpi());
     MPI_Allreduce(&mx, &gmx, 1, MPI_DOUBLE, MPI_MAX, ctx.comm.mpi());
-    double mn = 1, gmn = 1;
-    for (int i = 0; i < s.nOwned(); ++i) mn = std::min(mn, radiation_->surroundingsFraction(i));
-    MPI_Allreduce(&mn, &gmn, 1, MPI_DOUBLE, MPI_MIN, ctx.comm.mpi());
-    if (g[1] > 0)
-      ctx.log.info("radiation: the surroundings take " + fmtG(g[0] / g[1], 3) + " of the particles' view on average (" +
-                   fmtG(gmn, 3) + " - " + fmtG(gmx, 3) + "); particles inside a bed should see almost none: if they do, raise max_relative_radius");
+    if (g[3] > 0)
+      ctx.log.info("radiation: on average the particles' view is " + fmtG(g[0] / g[3], 3) + " neighbours, " +
+                   fmtG(g[1] / g[3], 3) + " walls (absorbed there), " + fmtG(g[2] / g[3], 3) +
+                   " surroundings (up to " + fmtG(gmx, 3) + "), " + fmtG(std::max(0.0, 1 - (g[0] + g[1] + g[2]) / g[3]), 3) +
+                   " returned by reflection; particles inside a bed should see almost no surroundings: if they do, raise max_relative_radius");
   }
 }
 
 void HeatModule::afterContacts(StepContext& ctx) {
   const int subBefore = lastSubSteps_;
-  updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.dt, false);
+  updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.time, ctx.dt, false);
   integrate(ctx.store, ctx.comm, ctx.dt);
   const ParticleStore& s = ctx.store;
   std::string msg;
@@ -259,8 +261,8 @@ void HeatModule::afterContacts(StepContext& ctx) {
                  " times per step (thermal limit " + fmtG(lastLimit_) + " s)");
 }
 
-void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step, double dt,
-                                    bool runStart) {
+void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step,
+                                    double time, double dt, bool runStart) {
   network_.build(s, contacts_.forces());
   bool evaluate = radiation_ && (runStart ? !holding_ : evaluatesRadiation(step, radInterval_, holding_));
   // A held step asks, in the reduction of its limits, whether a particle went since the
@@ -278,7 +280,7 @@ void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const Neighbor
     }
   }
   if (evaluate) {
-    evaluateRadiation(s, comm, list);
+    evaluateRadiation(s, comm, list, time);
     localLimits(s, radG_.data(), local);
     MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_MIN, comm.mpi());
   }
@@ -300,7 +302,7 @@ void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const Neighbor
   if (holding_) lastLimit_ = global[1];
 }
 
-void HeatModule::evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list) {
+void HeatModule::evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list, double time) {
   // Under a liquid's level a surface does not radiate: the liquid around it is opaque.
   const bool immersed = surroundings_ && surroundings_->active();
   if (immersed) {
@@ -308,7 +310,7 @@ void HeatModule::evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborL
     for (int i = 0; i < s.size(); ++i) dry_[static_cast<std::size_t>(i)] = surroundings_->dryFraction(s, i);
   }
   radiation_->setDryShares(immersed ? dry_.data() : nullptr);
-  radiation_->build(s, comm, list, contacts_.forces());
+  radiation_->build(s, comm, list, contacts_.forces(), time);
   // The rates of the first heat sub-step come with the conductances (same temperatures).
   const std::size_t nl = static_cast<std::size_t>(s.size());
   radQ_.assign(nl, 0.0);

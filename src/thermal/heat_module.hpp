@@ -78,8 +78,8 @@ class HeatModule final : public Module {
   // This step's conductances (from the contacts just computed) and the global stability
   // limit (collective), then the internal update (sub-cycled when dt exceeds half the limit).
   // runStart: before the first step of a run, which evaluates radiation only if not held.
-  void updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step, double dt,
-                          bool runStart);
+  void updateConductances(ParticleStore& s, Comm& comm, const NeighborList& list, std::int64_t step, double time,
+                          double dt, bool runStart);
   void integrate(ParticleStore& s, Comm& comm, double dt);
   // Explicit conduction limit of the current contacts (global min, s; 1e300 without contacts).
   double stabilityLimit() const { return lastLimit_; }
@@ -109,7 +109,7 @@ class HeatModule final : public Module {
   void checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt);
   // The radiative rates and conductances at the current temperatures (collective: the
   // network's build exchanges with the other ranks).
-  void evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list);
+  void evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list, double time);
   // This rank's explicit limits of the network (min C / sum H, s): [0] with the radiative
   // conductances radG (nullptr: none), [1] without them, [2] of radiation alone.
   void localLimits(const ParticleStore& s, const double* radG, double limit[3]) const;

@@ -1,6 +1,5 @@
 #include "thermal/radiation_module.hpp"
 
-#include <algorithm>
 
 #include "core/errors.hpp"
 
@@ -39,30 +38,13 @@ FieldId addHeldField(ParticleStore& store) {
 }  // namespace
 
 RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::vector<cmd::MaterialProperties>& materials,
-                                 ParticleStore& store, HeatModule& heat, ContactModule& contacts)
+                                 ParticleStore& store, HeatModule& heat, ContactModule&)
     : cfg_(cfg),
-      contacts_(contacts),
       network_({emissivities(cfg, materials), cfg.maxRelativeRadius,
-                cfg.surroundingsTemperature.value_or(cfg.initialParticleTemperature)},
+                cfg.surroundingsTemperature.value_or(cfg.initialParticleTemperature), cfg.radiationRays,
+                cfg.refractoryWalls},
                addScaleField(store), addReferenceField(store)) {
   heat.setRadiation(&network_, addHeldField(store));
-}
-
-void RadiationModule::prepareRun(StepContext& ctx) {
-  // A wall radiates to the particles within the cutoff gap (R/2 - 1) r of it: its
-  // candidates must reach that far beyond contact (the skin covers their travel).
-  const auto& walls = contacts_.forces().walls();
-  const auto& eps = network_.settings().emissivity;
-  if (std::none_of(walls.begin(), walls.end(), [&](const auto& w) {
-        return w->temperature() && eps[static_cast<std::size_t>(w->material())] > 0;
-      })) {
-    contacts_.setWallReach(0);
-    return;
-  }
-  double rmax = 0, g = 0;
-  for (int i = 0; i < ctx.store.nOwned(); ++i) rmax = std::max(rmax, ctx.store.radius()[i]);
-  MPI_Allreduce(&rmax, &g, 1, MPI_DOUBLE, MPI_MAX, ctx.comm.mpi());
-  contacts_.setWallReach((0.5 * cfg_.maxRelativeRadius - 1) * g);
 }
 
 }  // namespace meltdem::thermal

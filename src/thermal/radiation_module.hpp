@@ -1,11 +1,10 @@
 #pragma once
 // The radiation module (enable_heat_transfer ... enable_radiation yes): owns the radiation
-// network (radiation_network.hpp) that the heat module adds to every heat (sub-)step, makes
-// the neighbour list reach the radiation cutoff ((R - 2) r_max beyond contact, and the
-// references' lag) in its far pairs, and the walls' candidates the cutoff gap (R/2 - 1)
-// r_max beyond contact + skin, so radiating walls need no larger skin. The heat books carry
-// its `radiated` column; the heat module holds its rates over the radiation interval in a
-// particle field registered here.
+// network (radiation_network.hpp) that the heat module adds to every heat (sub-)step, and
+// makes the neighbour list reach the radiation cutoff ((R - 2) r_max beyond contact, and the
+// references' lag) in its far pairs. Walls are seen through the far field's rays, at any
+// distance. The heat books carry its `radiated` column; the heat module holds its rates over
+// the radiation interval in a particle field registered here.
 #include <vector>
 
 #include "config/heat.hpp"
@@ -25,7 +24,6 @@ class RadiationModule final : public Module {
   RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::vector<cmd::MaterialProperties>& materials,
                   ParticleStore& store, HeatModule& heat, ContactModule& contacts);
   std::string name() const override { return "radiation '" + cfg_.id + "'"; }
-  void prepareRun(StepContext& ctx) override;
   double listReach(double rmax) const override { return network_.listReach(rmax); }
   void afterListBuilt(const ParticleStore&, const NeighborList&, const ContactHistoryStore&, double) override {
     network_.listChanged();
@@ -33,7 +31,6 @@ class RadiationModule final : public Module {
 
  private:
   cmd::EnableHeatTransfer cfg_;
-  ContactModule& contacts_;
   RadiationNetwork network_;
 };
 

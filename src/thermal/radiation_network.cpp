@@ -76,7 +76,6 @@ void RadiationNetwork::rebuildPairs(const ParticleStore& s, const NeighborList& 
   area_.assign(nl, 0.0);
   refSeen_.clear();
   scaleSeen_.clear();
-  wallOld_.clear();
   pairsStale_ = false;
 }
 
@@ -131,10 +130,10 @@ double RadiationNetwork::sumPairFractions(int i, const double* perPair) const {
   return sum;
 }
 
-void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& list, const ContactForces& contacts) {
+void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& list, const ContactForces& contacts,
+                             double time) {
   const int n = s.nOwned();
   const std::size_t nl = static_cast<std::size_t>(s.size());
-  const double* r = s.radius();
   const std::int64_t* mat = s.material();
   const std::vector<double>& eps = set_.emissivity;
   auto epsOf = [&](int i) { return eps[static_cast<std::size_t>(mat[i])]; };
@@ -160,32 +159,8 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
     }
   for (std::size_t i = 0; i < nl; ++i)
     if (flag[i] & kFractions) pairF_[i] = sumPairFractions(static_cast<int>(i), af_.data());
-  // Walls at a temperature, wall by wall in deck order: one link per particle and wall,
-  // from this step's wall contacts (only the particles near a wall).
-  const auto& walls = contacts.walls();
-  wallT4_.assign(walls.size(), 0.0);
-  std::swap(wallOld_, wallLinks_);
-  wallLinks_.clear();
-  const double gapFactor = 0.5 * set_.maxRelativeRadius - 1;  // cutoff gap / radius
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    if (!walls[w]->temperature()) continue;
-    const double ew = eps[static_cast<std::size_t>(walls[w]->material())];
-    if (ew <= 0) continue;
-    wallT4_[w] = pow4(*walls[w]->temperature());
-    const auto cand = contacts.wallContactParticles(static_cast<int>(w));
-    const auto overlap = contacts.wallContactOverlaps(static_cast<int>(w));
-    for (std::size_t c = 0; c < cand.size(); ++c) {
-      const int i = cand[c];
-      if (-overlap[c] > gapFactor * r[i]) continue;
-      if (!wallLinks_.empty() && wallLinks_.back().particle == i && wallLinks_.back().wall == static_cast<int>(w)) continue;
-      wallLinks_.push_back({i, static_cast<int>(w), ew});  // G set below, once the scale is known
-    }
-  }
-  for (const auto* wl : {&wallOld_, &wallLinks_})
-    for (const WallLink& l : *wl) flag[l.particle] |= kUsed;
   // Each particle's scale, and the ghosts' from their owners.
   viewSum_.assign(pairF_.begin(), pairF_.begin() + n);
-  for (const WallLink& l : wallLinks_) viewSum_[static_cast<std::size_t>(l.particle)] += 0.5;
   double* scale = s.col<double>(fScale_);
   for (int i = 0; i < n; ++i) scale[i] = 1 / std::max(1.0, viewSum_[static_cast<std::size_t>(i)]);
   comm.updateGhosts(s, {fScale_});
@@ -205,22 +180,81 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
       links_[k].G = kStefanBoltzmann * epsOf(a) * epsOf(b) * afScaled_[k];
     }
   }
-  // What each changed particle's fractions leave goes to the surroundings.
+  // What each changed particle's fractions leave is its far field.
   for (int i = 0; i < n; ++i)
     if (flag[i] & kUsed) used_[static_cast<std::size_t>(i)] = sumPairFractions(i, afScaled_.data());
-  for (WallLink& l : wallLinks_) {
-    const double F = 0.5 * scale[l.particle];
-    used_[static_cast<std::size_t>(l.particle)] += F;
-    l.G = kStefanBoltzmann * epsOf(l.particle) * l.G * area_[static_cast<std::size_t>(l.particle)] * F;
+  setScene(comm, contacts, time);
+  const std::size_t stride = scene_.surfaces.size() + 1;
+  const bool all = farStride_ != stride || farG_.size() != stride * static_cast<std::size_t>(n);
+  if (all) {
+    farStride_ = stride;
+    farG_.assign(stride * static_cast<std::size_t>(n), 0.0);
+    farWalls_.assign(static_cast<std::size_t>(n), 0.0);
+    fEnv_.assign(static_cast<std::size_t>(n), 0.0);
   }
-  fEnv_.resize(static_cast<std::size_t>(n));
-  gEnv_.resize(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    if (!(flag[i] & kUsed)) continue;
-    const double f = std::max(0.0, 1 - used_[static_cast<std::size_t>(i)]);
-    fEnv_[static_cast<std::size_t>(i)] = f;
-    gEnv_[static_cast<std::size_t>(i)] = kStefanBoltzmann * epsOf(i) * area_[static_cast<std::size_t>(i)] * f;
+  const bool moving = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.wall->moves(); });
+  for (int i = 0; i < n; ++i)
+    if (all || moving || (flag[i] & kUsed)) traceFarField(s, i);
+}
+
+void RadiationNetwork::setScene(const Comm& comm, const ContactForces& contacts, double time) {
+  // The walls a ray can meet, in deck order: those held at a temperature (grey sinks), and
+  // without one, when the deck makes them refractory.
+  const auto& walls = contacts.walls();
+  const auto& eps = set_.emissivity;
+  scene_.surfaces.clear();
+  sinkT_.clear();
+  sinkT4_.clear();
+  for (const auto& w : walls) {
+    const bool sink = w->temperature().has_value();
+    if (!sink && !set_.refractoryWalls) continue;
+    scene_.surfaces.push_back({w.get(), sink ? eps[static_cast<std::size_t>(w->material())] : 0.0, sink});
+    sinkT_.push_back(sink ? *w->temperature() : 0.0);
+    sinkT4_.push_back(pow4(sinkT_.back()));
   }
+  const Decomposition& dec = comm.decomposition();
+  scene_.lo = dec.lo();
+  scene_.hi = dec.hi();
+  scene_.periodic = dec.periodicFlags();
+  scene_.time = time;
+  scene_.rays = set_.rays;
+}
+
+void RadiationNetwork::traceFarField(const ParticleStore& s, int i) {
+  const std::size_t iu = static_cast<std::size_t>(i), stride = farStride_, ns = stride - 1;
+  double* G = farG_.data() + stride * iu;
+  std::fill_n(G, stride, 0.0);
+  const double f = std::max(0.0, 1 - used_[iu]);
+  farWalls_[iu] = 0;
+  fEnv_[iu] = 0;
+  if (f == 0) return;
+  const double* ref = s.col<double>(fRef_);
+  const double base = kStefanBoltzmann * set_.emissivity[static_cast<std::size_t>(s.material()[i])] * area_[iu] * f;
+  sharesBuf_.assign(stride, 0.0);
+  int free = 0;
+  if (ns > 0 && set_.rays > 0) {
+    // The neighbours that take part of the view (within the cutoff), where the references put them.
+    nearBuf_.clear();
+    for (int e = adjStart_[iu]; e < adjStart_[iu + 1]; ++e) {
+      const std::size_t k = static_cast<std::size_t>(adj_[static_cast<std::size_t>(e)]);
+      if (af_[k] == 0) continue;
+      const int o = pairs_[k].first == i ? pairs_[k].second : pairs_[k].first;
+      nearBuf_.push_back({refPosition(ref, o) + s.shift()[o], refRadius(ref, o)});
+    }
+    const std::uint64_t seed = 0x6a09e667f3bcc909ULL ^ static_cast<std::uint64_t>(s.id()[i]);
+    free = farShares(scene_, refPosition(ref, i) + s.shift()[i], refRadius(ref, i),
+                     set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_);
+  }
+  if (free == 0) sharesBuf_[ns] = 1;  // nothing to see, or no free direction: all leaves
+  for (std::size_t k = 0; k < stride; ++k) G[k] = base * sharesBuf_[k];
+  for (std::size_t k = 0; k < ns; ++k)
+    if (scene_.surfaces[k].sink) farWalls_[iu] += f * sharesBuf_[k];
+  fEnv_[iu] = f * sharesBuf_[ns];
+}
+
+ViewShares RadiationNetwork::viewShares(int i) const {
+  const std::size_t iu = static_cast<std::size_t>(i);
+  return {used_[iu], farWalls_[iu], fEnv_[iu]};
 }
 
 template <bool kWithConductance, bool kDry>
@@ -261,18 +295,23 @@ void RadiationNetwork::heatRates(const ParticleStore& s, const double* T, double
   }
   auto dryOf = [&](int i) { return dry_ ? dry_[i] : 1.0; };
   auto cube = [](double t) { return t * t * t; };
-  for (int i = 0; i < n; ++i) lost[i] = 0;
-  for (const WallLink& l : wallLinks_) {
-    const double Tw4 = wallT4_[static_cast<std::size_t>(l.wall)];
-    const double G = l.G * dryOf(l.particle);
-    lost[l.particle] += G * (t4_[static_cast<std::size_t>(l.particle)] - Tw4);
-    if (g) g[l.particle] += 4 * G * cube(std::max(T[l.particle], std::sqrt(std::sqrt(Tw4))));
-  }
+  const std::size_t stride = farStride_, ns = stride - 1;
   for (int i = 0; i < n; ++i) {
-    const double gi = gEnv_[static_cast<std::size_t>(i)] * dryOf(i);
-    lost[i] += gi * (t4_[static_cast<std::size_t>(i)] - env4_);
-    q[i] -= lost[i];
-    if (g) g[i] += 4 * gi * cube(std::max(T[i], set_.surroundings));
+    const std::size_t iu = static_cast<std::size_t>(i);
+    const double di = dryOf(i), Ti4 = t4_[iu];
+    const double* G = farG_.data() + stride * iu;
+    double out = 0;
+    for (std::size_t k = 0; k < ns; ++k) {
+      if (G[k] == 0) continue;
+      const double Gk = G[k] * di;
+      out += Gk * (Ti4 - sinkT4_[k]);
+      if (g) g[i] += 4 * Gk * cube(std::max(T[i], sinkT_[k]));
+    }
+    const double Ge = G[ns] * di;
+    out += Ge * (Ti4 - env4_);
+    if (g) g[i] += 4 * Ge * cube(std::max(T[i], set_.surroundings));
+    lost[i] = out;
+    q[i] -= out;
   }
 }
 

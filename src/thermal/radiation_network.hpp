@@ -1,19 +1,20 @@
 #pragma once
-// The radiation network of one step: grey diffuse spheres exchanging heat with each other,
-// with walls held at a temperature and with the surroundings (at T_env).
+// The radiation network of one step: grey diffuse spheres exchanging heat with each other
+// (the near field), and with walls held at a temperature and the surroundings (at T_env)
+// through what each particle sees beyond its neighbours (the far field).
 //
 //   pair  (a, b):  Q_a += G_ab (T_b^4 - T_a^4), Q_b -= the same,  G_ab = sigma eps_a eps_b AF_ab
-//   wall  (i, w):  Q_i += sigma eps_i eps_w A_i F_iw s_i (T_w^4 - T_i^4)
-//   env   i:       Q_i += sigma eps_i A_i f_env,i (T_env^4 - T_i^4)
+//   wall  (i, w):  Q_i += sigma eps_i A_i f_i B_iw (T_w^4 - T_i^4)
+//   env   i:       Q_i += sigma eps_i A_i f_i B_ie (T_env^4 - T_i^4)
 //
-// AF_ab = A_s F_s->l (ViewFactorTable) x min(s_a, s_b) for the pairs within the cutoff; a
-// plane (or any primitive) wall within the cutoff gap of particle i covers F_iw = 1/2 of its
-// view (exact for an infinite plane, at any distance); a mesh wall, each particle touching it.
-// The unblocked view factors of a dense packing sum to more than 1, so each particle's are
-// scaled by s_i = 1 / max(1, sum_j F_ij + sum_w F_iw); the pair uses the smaller scale of
-// its two ends, so it stays antisymmetric, and f_env,i = 1 - (sum of i's scaled fractions)
-// >= 0 makes every particle's fractions sum to exactly one. eps_a eps_b neglects the
-// reflections between the two spheres (the reflected share goes to the surroundings).
+// AF_ab = A_s F_s->l (ViewFactorTable) x min(s_a, s_b) for the pairs within the cutoff. The
+// unblocked view factors of a dense packing sum to more than 1, so each particle's are
+// scaled by s_i = 1 / max(1, sum_j F_ij); the pair uses the smaller scale of its two ends,
+// so it stays antisymmetric. What the scaled pairs leave, f_i = 1 - sum_j s F_ij >= 0, is the
+// far field: rays (radiation_far_field.hpp) give the exchange factors B_iw of every wall
+// (primitive or mesh) and B_ie of the surroundings, with the walls' diffuse reflections,
+// so a closed isothermal enclosure is a black cavity. eps_a eps_b neglects the reflections
+// between two near spheres (the reflected share goes nowhere).
 //
 // Sums run link by link in list order into both ends (canonical partner order), then walls
 // in deck order, then the surroundings: the same bits on any rank count.
@@ -25,10 +26,12 @@
 // particle field). The pairs' view factors are recomputed only when a reference changed
 // or the list was rebuilt, and then only those of the particles that changed, the
 // coefficients of the pairs whose ends changed scale; each particle's sums are redone over
-// its pairs in the list's order, so they have the same bits as a full pass. A step of a
-// settled bed is a loop over the cached links. The frozen distance is within
-// 2 kRefresh r of the true one (x = (ra + rb) / d off by at most 1 %), and the exchange
-// stays antisymmetric, so energy is conserved exactly whatever the lag.
+// its pairs in the list's order, so they have the same bits as a full pass. A particle's far
+// field is traced again when its fractions changed, or at every evaluation while a wall it
+// may see moves; it is a function of the references alone (and the walls' pose), so when it
+// is traced changes no bit. A step of a settled bed is a loop over the cached links. The
+// frozen distance is within 2 kRefresh r of the true one (x = (ra + rb) / d off by at most
+// 1 %), and the exchange stays antisymmetric, so energy is conserved exactly whatever the lag.
 #include <utility>
 #include <vector>
 
@@ -36,6 +39,7 @@
 #include "neighbor/neighbor_list.hpp"
 #include "parallel/comm.hpp"
 #include "particles/particle_store.hpp"
+#include "thermal/radiation_far_field.hpp"
 #include "thermal/view_factor.hpp"
 
 namespace meltdem::thermal {
@@ -46,6 +50,14 @@ struct RadiationSettings {
   std::vector<double> emissivity;  // per material (walls use their material's)
   double maxRelativeRadius = 4;    // pairs: centre distance <= this x (ra + rb) / 2
   double surroundings = 0;         // T_env, K
+  int rays = 64;                   // far-field directions per particle (0: the far field is the surroundings)
+  bool refractoryWalls = false;    // walls without a temperature reflect everything (else transparent)
+};
+
+// Shares of a particle's view: its near neighbours, walls (absorbed there), the
+// surroundings; the rest returns to it (reflections).
+struct ViewShares {
+  double particles = 0, walls = 0, surroundings = 0;
 };
 
 class RadiationNetwork {
@@ -63,7 +75,7 @@ class RadiationNetwork {
   void listChanged() { pairsStale_ = true; }
   // This step's references, pairs within the cutoff (the list must reach listReach), walls
   // and coefficients, from the wall contacts and what changed (collective).
-  void build(ParticleStore& s, Comm& comm, const NeighborList& list, const ContactForces& contacts);
+  void build(ParticleStore& s, Comm& comm, const NeighborList& list, const ContactForces& contacts, double time);
   // q[i] += radiative heat rate into particle i (W) for every local i (ghost entries
   // written, not read); lost[i] = W owned i sends to walls and the surroundings. With g,
   // also g[i] = the linearised conductance of every local i, the sum of 4 G max(T_i,
@@ -75,8 +87,9 @@ class RadiationNetwork {
   // by the smaller share of its two ends (so it stays antisymmetric), a particle's walls and
   // surroundings by its own. The array must stay valid until the next call.
   void setDryShares(const double* dry) { dry_ = dry; }
-  // The fraction of owned i's view that goes to the surroundings.
+  // The fraction of owned i's view that goes to the surroundings, and all its shares.
   double surroundingsFraction(int i) const { return fEnv_[static_cast<std::size_t>(i)]; }
+  ViewShares viewShares(int i) const;
 
  private:
   const double* dry_ = nullptr;
@@ -84,11 +97,9 @@ class RadiationNetwork {
     int a, b;
     double G;  // W/K^4
   };
-  struct WallLink {
-    int particle, wall;
-    double G;  // W/K^4
-  };
   void rebuildPairs(const ParticleStore& s, const NeighborList& list);
+  void setScene(const Comm& comm, const ContactForces& contacts, double time);
+  void traceFarField(const ParticleStore& s, int i);
   std::size_t refreshReferences(ParticleStore& s, Comm& comm);
   double pairArea(const ParticleStore& s, std::size_t k) const;
   double sumPairFractions(int i, const double* perPair) const;
@@ -110,9 +121,14 @@ class RadiationNetwork {
   std::vector<double> pairF_, used_;         // per local: unscaled pair fractions, scaled fractions
   std::vector<double> viewSum_;              // per owned: unscaled fractions with the walls'
   std::vector<Link> links_;                  // per pair
-  std::vector<WallLink> wallLinks_, wallOld_;  // this step's (with G), the last step's
-  std::vector<double> wallT4_;               // per wall
-  std::vector<double> fEnv_, gEnv_, area_;
+  FarScene scene_;                           // the surfaces rays meet, the domain
+  std::vector<double> sinkT_, sinkT4_;       // per surface (0: refractory)
+  std::size_t farStride_ = 0;                // surfaces + 1
+  std::vector<double> farG_;                 // per owned x farStride_: sigma eps A f B (W/K^4), surroundings last
+  std::vector<double> farWalls_;             // per owned: f sum_w B_iw (the walls' share)
+  std::vector<NearSphere> nearBuf_;
+  std::vector<double> sharesBuf_;
+  std::vector<double> fEnv_, area_;
   mutable std::vector<double> t4_, t3_;      // per local, once per evaluation
   double env4_ = 0;
 };

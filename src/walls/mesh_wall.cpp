@@ -9,7 +9,7 @@ namespace meltdem {
 MeshWall::MeshWall(std::string name, int material, std::optional<double> temperature, TriangleMesh mesh,
                    double cellSize, MeshMotion motion)
     : Wall(std::move(name), material, temperature), mesh_(std::move(mesh)), topo_(buildTopology(mesh_)),
-      bins_(mesh_, cellSize), motion_(motion) {
+      bins_(mesh_, cellSize), bvh_(mesh_), motion_(motion) {
   for (const Vec3& v : mesh_.vertices) reach_ = std::max(reach_, (v - motion_.point).norm());
 }
 
@@ -24,6 +24,15 @@ double MeshWall::overlap(const Vec3& xw, double r, double time) const {
     best = std::max(best, r - std::sqrt(cp.sqDist));
   }
   return std::isinf(best) ? -r : best;
+}
+
+bool MeshWall::rayHit(const Vec3& o, const Vec3& d, double tMin, double tMax, double time, RayHit& hit) const {
+  if (!motion_.moves()) return bvh_.nearest(mesh_, o, d, tMin, tMax, hit);
+  // In the body frame, where the tree was built: a rigid motion keeps distances along the ray.
+  const MeshPose pose = poseAt(motion_, time);
+  if (!bvh_.nearest(mesh_, pose.toBody(o), pose.rotation.transpose() * d, tMin, tMax, hit)) return false;
+  hit.n = pose.rotation * hit.n;
+  return true;
 }
 
 bool MeshWall::reaches(const Vec3& x, double r, double margin) const {

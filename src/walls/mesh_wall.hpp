@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "walls/mesh_motion.hpp"
+#include "walls/ray_bvh.hpp"
 #include "walls/triangle_bins.hpp"
 #include "walls/triangle_contact.hpp"
 #include "walls/triangle_mesh.hpp"
@@ -51,11 +52,13 @@ class MeshWall final : public Wall {
   Eigen::Matrix3d orientation(double time) const override { return poseAt(motion_, time).rotation; }
   Vec3 torqueOrigin(double time) const override { return motion_.omega != 0 ? axisPointAt(motion_, time) : Vec3::Zero(); }
   bool reportsLoad() const override { return true; }
+  bool rayHit(const Vec3& o, const Vec3& d, double tMin, double tMax, double time, RayHit& hit) const override;
 
  private:
   TriangleMesh mesh_;
   MeshTopology topo_;
   TriangleBins bins_;
+  RayBvh bvh_;
   MeshMotion motion_;
   double reach_ = 0;  // farthest vertex from the motion's axis point (body frame)
 };

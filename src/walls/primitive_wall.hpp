@@ -32,6 +32,9 @@ class PlaneWall final : public Wall {
   void contacts(std::span<const int> cand, const Vec3* x, const double* rad, double time, const WallCache& cache,
                 std::vector<WallHit>& out) const override;
   std::int64_t historyPartner(int wallIndex, int) const override { return primitivePartnerId(wallIndex); }
+  bool rayHit(const Vec3& o, const Vec3& d, double tMin, double tMax, double, RayHit& hit) const override {
+    return rayPlane(o, d, axis_, offset_, tMin, tMax, hit);
+  }
 
  private:
   int axis_ = 2;
@@ -51,6 +54,9 @@ class CylinderWall final : public Wall {
   void contacts(std::span<const int> cand, const Vec3* x, const double* rad, double time, const WallCache& cache,
                 std::vector<WallHit>& out) const override;
   std::int64_t historyPartner(int wallIndex, int) const override { return primitivePartnerId(wallIndex); }
+  bool rayHit(const Vec3& o, const Vec3& d, double tMin, double tMax, double, RayHit& hit) const override {
+    return rayCylinder(o, d, axis_, centerA_, centerB_, radius_, tMin, tMax, hit);
+  }
 
  private:
   int axis_ = 2;

@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 
 #include "core/vec3.hpp"
+#include "walls/ray.hpp"
 
 namespace meltdem {
 
@@ -108,6 +109,13 @@ class Wall {
   // Whether the wall reports its force and torque as log columns (id_NAME.force_x ...).
   virtual bool reportsLoad() const { return false; }
   virtual std::int64_t historyPartner(int wallIndex, int key) const = 0;
+  // The nearest point where the ray o + t d (t in (tMin, tMax), d unit) meets the wall at
+  // `time` (a moving mesh at its pose then), for radiation; a wall that cannot be seen
+  // (the default) is never hit.
+  virtual bool rayHit(const Vec3& o, const Vec3& d, double tMin, double tMax, double time, RayHit& hit) const {
+    (void)o, (void)d, (void)tMin, (void)tMax, (void)time, (void)hit;
+    return false;
+  }
 
  private:
   std::string name_;

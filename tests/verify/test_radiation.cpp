@@ -5,9 +5,10 @@
 //   * one sphere into 0 K surroundings: T(t) = T0 (1 + 3 k T0^3 t)^(-1/3), k = eps sigma A / C;
 //   * into surroundings at Te: t(T) = (P(T0) - P(T)) / k,
 //       P(T) = (ln((T - Te)/(T + Te)) - 2 atan(T/Te)) / (4 Te^3)   (dP/dT = 1/(T^4 - Te^4));
-//   * two spheres and a sphere beside a hot plane wall: one step against the closed rates
-//     (pair sigma eps1 eps2 A F (T2^4 - T1^4), F from the table; wall F = 1/2; the rest of
-//     the view to the surroundings), and the books closing to round-off over many steps.
+//   * two spheres: one step against the closed rate (pair sigma eps1 eps2 A F (T2^4 - T1^4),
+//     F from the table; the rest of the view to the surroundings), and the books closing to
+//     round-off over many steps.
+// Walls, seen through the far field's rays, are checked in test_radiation_enclosure.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -215,84 +216,6 @@ TEST(Radiation, MovingPairStaysWithinTheReferenceLag) {
   EXPECT_LT(std::abs(b->heatBooks().energyError()), 1e-12);
 }
 
-// A sphere 0.5 R above a plane held at 1200 K: half its view is the wall, half the
-// surroundings at 300 K. Tolerance as above (one forward Euler step).
-TEST(Radiation, SphereBesideAHotWallTakesTheClosedRate) {
-  const double T = 400, Tw = 1200, Te = 300, dt = 1e-3;
-  const std::string deck =
-      head("enable_heat_transfer initial_particle_temperature 400 enable_radiation yes max_relative_radius 3.5 "
-           "surroundings_temperature 300") +
-      fmt("primitive_wall id hot material b type plane normal_axis z offset 0 temperature %g\n"
-          "create_particle template pa position (0,0,1.5e-3)\nneighbor_skin 1.6e-3\nsimulation_timestep %g\n",
-          Tw, dt);
-  auto one = testsupport::runDeck(deck + "simulate time_steps 1\n");
-  const double rate = kStefanBoltzmann * 0.8 * kArea * 0.5 * (0.6 * (std::pow(Tw, 4) - std::pow(T, 4)) + (std::pow(Te, 4) - std::pow(T, 4)));
-  const double want = dt * rate / kCap, got = temperatureOf(*one, 1) - T;
-  std::printf("beside a 1200 K wall: dT %.9e vs %.9e K (rate %.4e W)\n", got, want, rate);
-  EXPECT_NEAR(got, want, 1e-12 * std::abs(want));
-  auto many = testsupport::runDeck(deck + "simulate time_steps 5000\n");
-  const HeatBooks b = many->heatBooks();
-  std::printf("after 5 s: T %.3f K, radiated %.6e J, energy error %.2e\n", temperatureOf(*many, 1), b.radiated, b.energyError());
-  EXPECT_LT(std::abs(b.energyError()), 1e-12);
-  EXPECT_LT(b.radiated, 0);  // the wall heats the sphere more than the surroundings cool it
-}
-
-// A mesh wall (two triangles, an ASCII STL) held at 1200 K radiates like the plane: the
-// sphere touching it takes sigma eps A (1/2) (eps_w (T_w^4 - T^4) + (T_e^4 - T^4)) in one
-// step, the same bits as with a primitive plane. Tolerance as above (one forward Euler step).
-TEST(Radiation, MeshWallRadiatesLikeThePlane) {
-  testsupport::TempDir dir;
-  const std::string stl = dir.path() + "/plane.stl";
-  {
-    std::ofstream f(stl);
-    f << "solid p\n";
-    for (const char* t : {"-0.1 -0.1 0|0.1 -0.1 0|0.1 0.1 0", "-0.1 -0.1 0|0.1 0.1 0|-0.1 0.1 0"}) {
-      std::string v = t;
-      f << " facet normal 0 0 1\n  outer loop\n";
-      for (std::size_t a = 0, b; a != std::string::npos; a = b == std::string::npos ? b : b + 1) {
-        b = v.find('|', a);
-        f << "   vertex " << v.substr(a, b == std::string::npos ? std::string::npos : b - a) << "\n";
-      }
-      f << "  endloop\n endfacet\n";
-    }
-    f << "endsolid p\n";
-  }
-  const double T = 400, Tw = 1200, Te = 300, dt = 1e-3;
-  auto deck = [&](const std::string& wall) {
-    return head("enable_heat_transfer initial_particle_temperature 400 enable_radiation yes surroundings_temperature 300") + wall +
-           "\ncreate_particle template pa position (0,0,0.00099999) fixed yes\n"
-           "simulation_timestep 1e-3\nsimulate time_steps 1\n";
-  };
-  auto mesh = testsupport::runDeck(deck("mesh id hot file " + stl + " material b temperature 1200"));
-  auto plane = testsupport::runDeck(deck("primitive_wall id hot material b type plane normal_axis z offset 0 temperature 1200"));
-  const double rate = kStefanBoltzmann * 0.8 * kArea * 0.5 * (0.6 * (std::pow(Tw, 4) - std::pow(T, 4)) + (std::pow(Te, 4) - std::pow(T, 4)));
-  // The contact also conducts (k = 40, overlap 1e-8 m): its share, H (T_w - T) dt / C with
-  // H = 2 k sqrt(R delta) = 2.5e-4 W/K, is 0.012 K of the 0.034 K, booked in heat_in and
-  // added here.
-  const HeatBooks bm = mesh->heatBooks();
-  const double want = (dt * rate + bm.heatIn) / kCap, got = temperatureOf(*mesh, 1) - T;
-  std::printf("touching a 1200 K mesh: dT %.9e vs %.9e K; plane %.9e K\n", got, want, temperatureOf(*plane, 1) - T);
-  EXPECT_NEAR(got, want, 1e-12 * std::abs(want));
-  EXPECT_EQ(temperatureOf(*mesh, 1), temperatureOf(*plane, 1));
-}
-
-// A wall farther than contact + skin still radiates to the particles within the cutoff
-// gap: R = 4 reaches a gap of r = 1 mm, beyond the default skin (r / 2). A sphere with a
-// 0.9 mm gap takes the closed rate of the wall test above (one forward Euler step: 1e-12).
-TEST(Radiation, WallBeyondTheSkinStillRadiates) {
-  const double T = 400, Tw = 1200, Te = 300, dt = 1e-3;
-  const std::string deck =
-      head("enable_heat_transfer initial_particle_temperature 400 enable_radiation yes max_relative_radius 4 "
-           "surroundings_temperature 300") +
-      fmt("primitive_wall id hot material b type plane normal_axis z offset 0 temperature %g\n"
-          "create_particle template pa position (0,0,1.9e-3)\nsimulation_timestep %g\nsimulate time_steps 1\n", Tw, dt);
-  auto one = testsupport::runDeck(deck);
-  const double rate = kStefanBoltzmann * 0.8 * kArea * 0.5 * (0.6 * (std::pow(Tw, 4) - std::pow(T, 4)) + (std::pow(Te, 4) - std::pow(T, 4)));
-  const double want = dt * rate / kCap, got = temperatureOf(*one, 1) - T;
-  std::printf("0.9 R from a 1200 K wall, default skin: dT %.9e vs %.9e K\n", got, want);
-  EXPECT_NEAR(got, want, 1e-12 * std::abs(want));
-}
-
 TEST(Radiation, RefusesWhatItCannotDo) {
   // A step radiation cannot sub-cycle: a 1 um sphere (eps 0.6) at 3000 K with 1000 shells,
   // whose outer cell (C = 4.9e-17 J/K) radiates 4 eps sigma A T^3 = 4.6e-11 W/K: limit
@@ -345,8 +268,8 @@ TEST(Radiation, ShellModelCoolsAsTheClosedForm) {
 
 // Melting by radiation: a sphere at 990 K (Tmelt 1000 K, L = 2.5e5 J/kg) beside a 2000 K
 // wall. It heats to Tmelt (C x 10 K = 0.16 J) and melts (L m = 8.2 J for all of it) under
-// ~2.5 W from the wall until it has shrunk out of the wall's cutoff gap (R/2 - 1) r (at
-// r = 0.86 mm, 37 % molten); the energy books (the molten mass's c Tmelt + L joins them)
+// ~2.5 W from the wall (more than 30 % of it melts in 20 s); the energy books (the molten
+// mass's c Tmelt + L joins them)
 // and the mass books close to round-off (1e-12), in both the uniform and the shell model.
 TEST(Radiation, MeltsBesideAHotWallWithClosedBooks) {
   for (const char* model : {"uniform", "shell number_of_shells 8"}) {
