@@ -45,6 +45,9 @@ inline constexpr ThermoColumnInfo kHeatColumns[] = {
     {"solidified_mass", "kg", "liquid solidified on particles so far", ColumnNeeds::Melting},
     {"mass_error", "1", "relative error of the mass books", ColumnNeeds::Melting},
     {"radiated", "J", "heat radiated to walls and the surroundings (negative: received)", ColumnNeeds::Radiation},
+    {"radiated_walls", "J", "the part of radiated that went to walls (negative: received from them)", ColumnNeeds::Radiation},
+    {"radiated_surroundings", "J", "the part of radiated that went to the surroundings (negative: received)", ColumnNeeds::Radiation},
+    {"radiated_between_particles", "J", "heat particles gained net by radiation from other particles", ColumnNeeds::Radiation},
     {"wall_heat", "J", "heat conducted in from walls held at a temperature (part of heat_in)", ColumnNeeds::Heat},
     {"convected", "J", "heat received from the builtin fluid by convection", ColumnNeeds::Fluid},
 };

@@ -77,10 +77,14 @@ struct LocalBooks {
   ExactBook molten{kMassExponent}, removedMass{kMassExponent}, removedEnergy{kEnergyExponent}, liquidEnergy{kEnergyExponent},
       massReference{kMassExponent};
   ExactBook wallHeat{kEnergyExponent}, convected{kEnergyExponent};
+  // Radiation's split (reports): to the surroundings (part of radiated), and the heat
+  // particles gained net from other particles.
+  ExactBook radiatedEnv{kEnergyExponent}, radiatedPairs{kEnergyExponent};
 };
 
 struct HeatBooks {
   double thermalEnergy = 0, heatIn = 0, reference = 0, radiated = 0, wallHeat = 0, convected = 0;
+  double radiatedSurroundings = 0, radiatedPairs = 0;  // reports of radiation's split
   double meanT = 0, minT = 0, maxT = 0;
   // Melting (zero without it).
   double particleMass = 0, moltenMass = 0, removedMass = 0, massReference = 0;

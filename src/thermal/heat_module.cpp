@@ -293,8 +293,9 @@ void HeatModule::updateConductances(ParticleStore& s, Comm& comm, const Neighbor
       const int n = s.nOwned();
       double* held = s.col<double>(fRadHeld_);
       for (int i = 0; i < n; ++i) {
-        held[2 * static_cast<std::size_t>(i)] = radQ_[static_cast<std::size_t>(i)];
-        held[2 * static_cast<std::size_t>(i) + 1] = radLost_[static_cast<std::size_t>(i)];
+        held[kHeld * static_cast<std::size_t>(i)] = radQ_[static_cast<std::size_t>(i)];
+        held[kHeld * static_cast<std::size_t>(i) + 1] = radLost_[static_cast<std::size_t>(i)];
+        held[kHeld * static_cast<std::size_t>(i) + 2] = radEnv_[static_cast<std::size_t>(i)];
       }
     }
   }
@@ -315,8 +316,9 @@ void HeatModule::evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborL
   const std::size_t nl = static_cast<std::size_t>(s.size());
   radQ_.assign(nl, 0.0);
   radLost_.resize(static_cast<std::size_t>(s.nOwned()));
+  radEnv_.resize(static_cast<std::size_t>(s.nOwned()));
   radG_.resize(nl);
-  radiation_->heatRates(s, s.col<double>(fT_), radQ_.data(), radLost_.data(), radG_.data());
+  radiation_->heatRates(s, s.col<double>(fT_), radQ_.data(), radLost_.data(), radG_.data(), radEnv_.data());
   radFresh_ = true;
 }
 
@@ -354,21 +356,26 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
     if (radiation_ && !holding_ && !radFresh_) {
       radQ_.assign(static_cast<std::size_t>(s.size()), 0.0);
       radLost_.resize(static_cast<std::size_t>(n));
-      radiation_->heatRates(s, T, radQ_.data(), radLost_.data());
+      radEnv_.resize(static_cast<std::size_t>(n));
+      radiation_->heatRates(s, T, radQ_.data(), radLost_.data(), nullptr, radEnv_.data());
     }
     radFresh_ = false;
-    // Particle i's radiative rates, in and lost, at radIn[k i] and radLost[k i]: the held ones
-    // straight from the particles' field (the two side by side), else this sub-step's.
+    // Particle i's radiative rates, in, lost and lost to the surroundings, at radIn[k i],
+    // radLost[k i] and radEnv[k i]: the held ones straight from the particles' field (the
+    // three side by side), else this sub-step's.
     const double* radIn = nullptr;
     const double* radLost = nullptr;
+    const double* radEnv = nullptr;
     std::size_t k = 1;
     if (radiation_ && holding_) {
       radIn = s.col<double>(fRadHeld_);
       radLost = radIn + 1;
-      k = 2;
+      radEnv = radIn + 2;
+      k = kHeld;
     } else if (radiation_) {
       radIn = radQ_.data();
       radLost = radLost_.data();
+      radEnv = radEnv_.data();
     }
     for (int i = 0; i < n; ++i) {
       if (s.mass()[i] <= 0) continue;  // melted away in an earlier sub-step; removed below
@@ -417,7 +424,13 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
       }
       books_.heatIn += h * ext[static_cast<std::size_t>(i)];
       books_.wallHeat += h * network_.wallHeat()[static_cast<std::size_t>(i)];
-      if (radLost) books_.radiated += h * radLost[k * static_cast<std::size_t>(i)];
+      if (radLost) {
+        const std::size_t ki = k * static_cast<std::size_t>(i);
+        books_.radiated += h * radLost[ki];
+        books_.radiatedEnv += h * radEnv[ki];
+        // What the other particles gave it, net (radIn is its whole gain: theirs less what it lost).
+        books_.radiatedPairs += h * std::max(0.0, radIn[ki] + radLost[ki]);
+      }
       bookConvection(i, conv);
     }
   }
@@ -501,7 +514,8 @@ HeatBooks HeatModule::books(MPI_Comm comm, const ParticleStore& s) const {
   }
   const std::vector<double> v = globalValues(
       comm, {thermal, books_.heatIn, books_.reference, sumT, mass, books_.molten, books_.removedMass, books_.massReference,
-             books_.liquidEnergy, books_.removedEnergy, books_.radiated, books_.wallHeat, books_.convected});
+             books_.liquidEnergy, books_.removedEnergy, books_.radiated, books_.wallHeat, books_.convected,
+             books_.radiatedEnv, books_.radiatedPairs});
   const double g[5] = {v[0], v[1], v[2], v[3], v[10]};
   const double meltG[6] = {v[4], v[5], v[6], v[7], v[8], v[9]};
   double gmn = kInf, gmx = -kInf;
@@ -516,6 +530,8 @@ HeatBooks HeatModule::books(MPI_Comm comm, const ParticleStore& s) const {
   b.radiated = g[4];
   b.wallHeat = v[11];
   b.convected = v[12];
+  b.radiatedSurroundings = v[13];
+  b.radiatedPairs = v[14];
   // No particle, no temperature: NaN, written as an empty field in thermo.csv.
   const double none = std::numeric_limits<double>::quiet_NaN();
   b.meanT = gcnt > 0 ? g[3] / gcnt : none;
@@ -562,7 +578,12 @@ void HeatModule::sample(const ParticleStore& s, MPI_Comm comm, ModuleSample& out
     put("solidified_mass", b.solidifiedMass);
     put("mass_error", b.massError());
   }
-  if (radiation_) put("radiated", b.radiated);
+  if (radiation_) {
+    put("radiated", b.radiated);
+    put("radiated_walls", b.radiated - b.radiatedSurroundings);
+    put("radiated_surroundings", b.radiatedSurroundings);
+    put("radiated_between_particles", b.radiatedPairs);
+  }
   put("wall_heat", b.wallHeat);
   if (fluid_) put("convected", b.convected);
   const double lim = lastLimit_;
@@ -609,13 +630,13 @@ void HeatModule::save(const ParticleStore& s, MPI_Comm comm, SavedState& st) con
 std::vector<const ExactBook*> HeatModule::exactBooks() const {
   return {&books_.heatIn, &books_.reference, &books_.molten,       &books_.removedMass,
           &books_.removedEnergy, &books_.liquidEnergy, &books_.massReference, &books_.radiated,
-          &books_.wallHeat,      &books_.convected};
+          &books_.wallHeat,      &books_.convected,       &books_.radiatedEnv, &books_.radiatedPairs};
 }
 
 std::vector<ExactBook*> HeatModule::exactBooks() {
   return {&books_.heatIn, &books_.reference, &books_.molten,       &books_.removedMass,
           &books_.removedEnergy, &books_.liquidEnergy, &books_.massReference, &books_.radiated,
-          &books_.wallHeat,      &books_.convected};
+          &books_.wallHeat,      &books_.convected,       &books_.radiatedEnv, &books_.radiatedPairs};
 }
 
 void HeatModule::load(const SavedState& st, int rank, const SourceLoc&) {
@@ -626,12 +647,12 @@ void HeatModule::load(const SavedState& st, int rank, const SourceLoc&) {
   }
   const auto exact = st.ints.find("books_exact");
   const std::vector<ExactBook*> own = exactBooks();
-  // A file from before the wall_heat and convected books holds the first kReportBooks fewer:
-  // those two then restart from zero (they are reports, not part of the balance).
-  constexpr std::size_t kReportBooks = 2;
+  // A file from before the report books (wall_heat and convected; the radiation's split)
+  // holds the first 8 or 10: the others then restart from zero (they are reports, not part
+  // of the balance).
   const std::size_t held = exact == st.ints.end() ? 0 : exact->second.size() / (kLimbs + 1);
   if (exact != st.ints.end() && exact->second.size() == (kLimbs + 1) * held &&
-      (held == own.size() || held == own.size() - kReportBooks)) {
+      (held == own.size() || held == 10 || held == 8)) {
     // The exact totals go to rank 0, zero elsewhere.
     for (std::size_t j = 0; j < own.size(); ++j) {
       if (rank == 0 && j < held) own[j]->set(fromLimbs(&exact->second[kLimbs * j]), exact->second[kLimbs * held + j] != 0);

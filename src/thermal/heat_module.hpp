@@ -123,9 +123,10 @@ class HeatModule final : public Module {
   Surroundings* surroundings_ = nullptr;
   RadiationNetwork* radiation_ = nullptr;
   std::vector<double> dry_;  // per local particle: the share of its surface above the liquid
-  std::vector<double> radQ_, radLost_, radG_;
+  std::vector<double> radQ_, radLost_, radEnv_, radG_;
   bool radFresh_ = false;  // radQ_ and radLost_ hold the rates at the current temperatures
   FieldId fRadHeld_ = -1;
+  static constexpr std::size_t kHeld = 3;  // values per particle in fRadHeld_: in, lost, lost to the surroundings
   int radInterval_ = 1;
   bool intervalChosen_ = false;  // the default interval is chosen once, at the first run
   bool holding_ = false;         // the held rates apply until the next K-th step

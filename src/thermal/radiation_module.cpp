@@ -31,9 +31,9 @@ FieldId addReferenceField(ParticleStore& store) {
   return store.addField({"radiation_reference", FieldType::Double, 4, kBorder | kMigrate | kCheckpoint});
 }
 FieldId addHeldField(ParticleStore& store) {
-  // The rates held over the radiation interval: they belong to the particle until the next
-  // evaluation, so they travel and are restarted with it.
-  return store.addField({"radiation_held_rate", FieldType::Double, 2, kMigrate | kCheckpoint});
+  // The rates held over the radiation interval (in, lost, lost to the surroundings): they
+  // belong to the particle until the next evaluation, so they travel and are restarted with it.
+  return store.addField({"radiation_held_rate", FieldType::Double, 3, kMigrate | kCheckpoint});
 }
 }  // namespace
 

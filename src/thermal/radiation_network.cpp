@@ -277,7 +277,8 @@ void RadiationNetwork::linkRates(const double* T4, double* q, double* g) const {
   }
 }
 
-void RadiationNetwork::heatRates(const ParticleStore& s, const double* T, double* q, double* lost, double* g) const {
+void RadiationNetwork::heatRates(const ParticleStore& s, const double* T, double* q, double* lost, double* g,
+                                 double* lostEnv) const {
   const int n = s.nOwned();
   const std::size_t nl = static_cast<std::size_t>(s.size());
   // T^4 (and T^3 for the conductances) once per particle, not twice per link.
@@ -307,8 +308,9 @@ void RadiationNetwork::heatRates(const ParticleStore& s, const double* T, double
       out += Gk * (Ti4 - sinkT4_[k]);
       if (g) g[i] += 4 * Gk * cube(std::max(T[i], sinkT_[k]));
     }
-    const double Ge = G[ns] * di;
-    out += Ge * (Ti4 - env4_);
+    const double Ge = G[ns] * di, toEnv = Ge * (Ti4 - env4_);
+    out += toEnv;
+    if (lostEnv) lostEnv[i] = toEnv;
     if (g) g[i] += 4 * Ge * cube(std::max(T[i], set_.surroundings));
     lost[i] = out;
     q[i] -= out;

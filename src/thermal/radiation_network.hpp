@@ -81,7 +81,9 @@ class RadiationNetwork {
   // also g[i] = the linearised conductance of every local i, the sum of 4 G max(T_i,
   // T_other)^3 (W/K; owned entries complete; g sized by the caller): for the explicit
   // stability limit of the heat update.
-  void heatRates(const ParticleStore& s, const double* T, double* q, double* lost, double* g = nullptr) const;
+  // With lostEnv, also lostEnv[i] = the part of lost[i] that goes to the surroundings.
+  void heatRates(const ParticleStore& s, const double* T, double* q, double* lost, double* g = nullptr,
+                 double* lostEnv = nullptr) const;
   // dry[i], when set, is local particle i's share of surface above a liquid (the rest is
   // immersed in an opaque liquid and does not radiate): heatRates scales a pair's coefficient
   // by the smaller share of its two ends (so it stays antisymmetric), a particle's walls and

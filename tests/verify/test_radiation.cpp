@@ -173,6 +173,11 @@ TEST(Radiation, TwoSpheresExchangeTheClosedRate) {
               sphereToSphere(kR, kR, d), got1, want1, got2, want2, pair);
   EXPECT_NEAR(got1, want1, 1e-12 * std::abs(want1) + 1e-12);
   EXPECT_NEAR(got2, want2, 1e-12 * std::abs(want2) + 1e-12);
+  // The log's split: no wall, so all of radiated went to the surroundings; the cold sphere
+  // gained -pair dt from the hot one (the only particle with a net gain from the pair).
+  const HeatBooks b1 = one->heatBooks();
+  EXPECT_EQ(b1.radiatedSurroundings, b1.radiated);
+  EXPECT_NEAR(b1.radiatedPairs, -pair * dt, 1e-12 * std::abs(pair * dt));
   // 20,000 steps: the books (thermal energy + radiated = reference) close to round-off.
   auto many = testsupport::runDeck(withRegion + "simulate time_steps 20000\n");
   const HeatBooks b = many->heatBooks();

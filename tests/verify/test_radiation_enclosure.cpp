@@ -101,7 +101,11 @@ double heatInBox(double ew, double Tw, double Tenv, const std::array<double, 3>&
       walls + fmt("create_particle template p position (%g,%g,%g) fixed yes\n", x[0], x[1], x[2]) +
       fmt("simulation_timestep 1e-3\nsimulate time %g\n", t);
   auto sim = testsupport::runDeck(deck);
-  EXPECT_LT(std::abs(sim->heatBooks().energyError()), 1e-12);
+  const HeatBooks b = sim->heatBooks();
+  EXPECT_LT(std::abs(b.energyError()), 1e-12);
+  // A closed box never sees the surroundings: all the heat came from its walls.
+  EXPECT_EQ(b.radiatedSurroundings, 0.0);
+  EXPECT_LT(b.radiated, 0.0);
   return temperatureOf(*sim);
 }
 }  // namespace
