@@ -50,89 +50,110 @@ Vec3 fibonacciDirection(int i, int n) {
 }
 
 int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span<const NearSphere> near,
-              std::uint64_t seed, std::vector<double>& shares) {
-  const std::size_t ns = sc.surfaces.size();
+              std::uint64_t seed, std::vector<double>& shares, FarWork& work) {
+  const std::size_t ns = sc.surfaces.size(), nr = static_cast<std::size_t>(std::max(0, sc.rays));
   shares.assign(ns + 1, 0.0);
+  if (work.lattice.size() != nr) {
+    work.lattice.resize(nr);
+    for (std::size_t k = 0; k < nr; ++k) work.lattice[k] = fibonacciDirection(static_cast<int>(k), sc.rays);
+  }
   Rng rng(seed);
   const Eigen::Matrix3d turn = randomRotation(rng);
-  // Near neighbour j blocks the directions within its angular radius asin(r_j / d_j) of the
-  // direction towards it, as seen from the centre: cos(angle) > sqrt(1 - (r_j/d_j)^2).
-  struct Cone {
-    Vec3 u;
-    double cosHalf, dist;
+  const double span = (sc.hi - sc.lo).norm();
+  const double nudge = 1e-10 * span;  // a reflected ray leaves its surface by this much
+  auto segment = [&](const Vec3& o, const Vec3& d, bool first, double tMax = kInf) {
+    FarSegment g;
+    g.tExit = exitDistance(sc, o, d, g.axis);
+    g.t = std::min(g.tExit * (1 + 1e-12) + nudge, tMax);
+    RayHit h;
+    for (std::size_t k = 0; k < ns; ++k)
+      if (sc.surfaces[k].wall->rayHit(o, d, first ? 0.0 : nudge, g.t, sc.time, h)) {
+        g.t = h.t;
+        g.hit = h;
+        g.hitSurface = static_cast<int>(k);
+      }
+    if (!first && raySphere(o, d, x, r, nudge, g.t, h)) {
+      g.t = h.t;
+      g.hit = h;
+      g.hitSurface = -1;
+      g.self = true;
+    }
+    return g;
   };
-  std::vector<Cone> cones;
-  cones.reserve(near.size());
+  // Which directions a near neighbour takes: those within its angular radius asin(r_j / d_j)
+  // of the direction towards it, seen from the centre (cos(angle) > sqrt(1 - (r_j/d_j)^2)),
+  // unless a surface is nearer. In the lattice's own frame (the neighbour's direction turned
+  // back) the lattice is ordered by z, so a neighbour's cone covers one contiguous run of
+  // directions: only those are tested. coneDist[k]: the nearest neighbour taking direction k.
+  auto& coneDist = work.reach;
+  coneDist.assign(nr, kInf);
+  const Eigen::Matrix3d back = turn.transpose();
+  const double n2 = 0.5 * static_cast<double>(nr);
   for (const NearSphere& s : near) {
     const Vec3 v = s.x - x;
     const double dd = v.norm();
     if (dd <= s.r) {  // overlapping this deep: it hides everything
-      cones.push_back({Vec3(1, 0, 0), -2.0, 0.0});
-      continue;
+      std::fill(coneDist.begin(), coneDist.end(), 0.0);
+      break;
     }
-    cones.push_back({v / dd, std::sqrt(std::max(0.0, 1 - (s.r / dd) * (s.r / dd))), dd - s.r});
+    const Vec3 u = back * (v / dd);
+    const double cosHalf = std::sqrt(std::max(0.0, 1 - (s.r / dd) * (s.r / dd))), dist = dd - s.r;
+    // The cone's z range, cos(polar -+ half), from cos/sin of both angles; it reaches a pole
+    // when the pole lies inside it (u_z within the cone's cosine of it).
+    const double sinHalf = s.r / dd, uz = std::clamp(u[2], -1.0, 1.0), sinPolar = std::sqrt(std::max(0.0, 1 - uz * uz));
+    const double zHi = uz >= cosHalf ? 1.0 : uz * cosHalf + sinPolar * sinHalf;
+    const double zLo = -uz >= cosHalf ? -1.0 : uz * cosHalf - sinPolar * sinHalf;
+    // z_k = 1 - (2k + 1) / n, so k = (1 - z) n / 2 - 1/2; one more on each side for rounding.
+    const auto k0 = static_cast<std::size_t>(std::max(0.0, std::floor((1 - zHi) * n2 - 0.5) - 1));
+    const auto k1 = static_cast<std::size_t>(std::min(static_cast<double>(nr), std::ceil((1 - zLo) * n2 - 0.5) + 2));
+    for (std::size_t k = k0; k < k1; ++k)
+      if (work.lattice[k].dot(u) > cosHalf && dist < coneDist[k]) coneDist[k] = dist;
   }
-  const double span = (sc.hi - sc.lo).norm();
-  const double nudge = 1e-10 * span;  // a reflected ray leaves its surface by this much
+  // The first segment of each direction no neighbour takes before a surface.
+  auto& seg = work.seg;
+  seg.resize(nr);
+  work.blocked.assign(nr, 0);
+  unsigned char* blocked = work.blocked.data();
+  for (std::size_t k = 0; k < nr; ++k) {
+    const Vec3 d = turn * work.lattice[k];
+    const FarSegment& g = seg[k] = segment(x, d, true, coneDist[k]);
+    // A neighbour beyond a periodic face is a ghost's image, in front of the ray's re-entry.
+    const bool periodicExit = g.axis >= 0 && sc.periodic[static_cast<std::size_t>(g.axis)];
+    blocked[k] = g.hitSurface < 0 && coneDist[k] < kInf && (g.t >= coneDist[k] || periodicExit);
+  }
   int free = 0;
-  for (int k = 0; k < sc.rays; ++k) {
-    Vec3 o = x, d = turn * fibonacciDirection(k, sc.rays);
+  for (std::size_t k = 0; k < nr; ++k) {
+    if (blocked[k]) continue;  // the near field's direction
+    ++free;
+    Vec3 o = x, d = turn * work.lattice[k];
     double w = 1;
-    bool first = true;
     int wraps = 0;
+    FarSegment g = seg[k];
     for (int bounce = 0; bounce <= kMaxBounces && w >= kMinWeight;) {
-      int axis = -1;
-      const double tExit = exitDistance(sc, o, d, axis);
-      double best = tExit * (1 + 1e-12) + nudge;
-      int hitSurface = -1;
-      RayHit hit, h;
-      for (std::size_t s = 0; s < ns; ++s)
-        if (sc.surfaces[s].wall->rayHit(o, d, first ? 0.0 : nudge, best, sc.time, h)) {
-          best = h.t;
-          hit = h;
-          hitSurface = static_cast<int>(s);
-        }
-      bool self = false;
-      if (first) {
-        bool blocked = false;
-        for (const Cone& c : cones)
-          if (d.dot(c.u) > c.cosHalf && c.dist < best) {
-            blocked = true;
-            break;
-          }
-        if (blocked) break;  // the near field's direction
-        ++free;
-        first = false;
-      } else if (raySphere(o, d, x, r, nudge, best, h)) {
-        best = h.t;
-        hit = h;
-        self = true;
-      }
-      if (self) {
+      if (g.self) {
         w *= 1 - eps;  // what the particle absorbs of its own light exchanges nothing
-        o = o + best * d;
-        d = cosineDirection(hit.n, rng);
+        o = o + g.t * d;
+        d = cosineDirection(g.hit.n, rng);
         ++bounce;
-        continue;
-      }
-      if (hitSurface < 0) {
-        if (axis >= 0 && sc.periodic[static_cast<std::size_t>(axis)] && ++wraps <= kMaxWraps) {
-          o = o + tExit * d;
-          o[axis] = d[axis] > 0 ? sc.lo[axis] : sc.hi[axis];
-          continue;
+      } else if (g.hitSurface < 0) {
+        if (!(g.axis >= 0 && sc.periodic[static_cast<std::size_t>(g.axis)] && ++wraps <= kMaxWraps)) {
+          shares[ns] += w;  // out through a fixed boundary
+          w = 0;
+          break;
         }
-        shares[ns] += w;  // out through a fixed boundary
-        w = 0;
-        break;
+        o = o + g.tExit * d;
+        o[g.axis] = d[g.axis] > 0 ? sc.lo[g.axis] : sc.hi[g.axis];
+      } else {
+        const FarSurface& fs = sc.surfaces[static_cast<std::size_t>(g.hitSurface)];
+        if (fs.sink) {
+          shares[static_cast<std::size_t>(g.hitSurface)] += w * fs.emissivity;
+          w *= 1 - fs.emissivity;
+        }
+        o = o + g.t * d;
+        d = cosineDirection(g.hit.n, rng);
+        ++bounce;
       }
-      const FarSurface& fs = sc.surfaces[static_cast<std::size_t>(hitSurface)];
-      if (fs.sink) {
-        shares[static_cast<std::size_t>(hitSurface)] += w * fs.emissivity;
-        w *= 1 - fs.emissivity;
-      }
-      o = o + best * d;
-      d = cosineDirection(hit.n, rng);
-      ++bounce;
+      g = segment(o, d, false);
     }
   }
   if (free > 0)

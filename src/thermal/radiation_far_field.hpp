@@ -55,12 +55,29 @@ inline constexpr int kMaxBounces = 100;
 inline constexpr double kMinWeight = 1e-7;
 inline constexpr int kMaxWraps = 64;  // periodic re-entries of one ray before it counts as gone
 
+// What a ray o + t d meets first: a surface (hitSurface >= 0, at t), the particle itself
+// (after a reflection), or the domain's boundary through `axis` at tExit.
+struct FarSegment {
+  double t = 0, tExit = 0;
+  int hitSurface = -1, axis = -1;
+  bool self = false;
+  RayHit hit;
+};
+
+// Scratch space of farShares, kept by the caller so a trace allocates nothing.
+struct FarWork {
+  std::vector<Vec3> lattice;  // the untouched lattice of `rays` directions
+  std::vector<double> reach;
+  std::vector<unsigned char> blocked;
+  std::vector<FarSegment> seg;
+};
+
 // The exchange factors of a sphere (x, r, emissivity eps) against `scene`, given its near
 // neighbours: shares[k] for surface k, shares[surfaces.size()] for the surroundings, each a
 // share of the free directions' emission (with what returns to the particle, they sum to 1).
 // Returns the number of free directions (0: every direction met a neighbour; shares all 0).
 int farShares(const FarScene& scene, const Vec3& x, double r, double eps, std::span<const NearSphere> near,
-              std::uint64_t seed, std::vector<double>& shares);
+              std::uint64_t seed, std::vector<double>& shares, FarWork& work);
 
 // The i-th of n directions of the spherical Fibonacci lattice (unit vectors).
 Vec3 fibonacciDirection(int i, int n);

@@ -243,7 +243,7 @@ void RadiationNetwork::traceFarField(const ParticleStore& s, int i) {
     }
     const std::uint64_t seed = 0x6a09e667f3bcc909ULL ^ static_cast<std::uint64_t>(s.id()[i]);
     free = farShares(scene_, refPosition(ref, i) + s.shift()[i], refRadius(ref, i),
-                     set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_);
+                     set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_, farWork_);
   }
   if (free == 0) sharesBuf_[ns] = 1;  // nothing to see, or no free direction: all leaves
   for (std::size_t k = 0; k < stride; ++k) G[k] = base * sharesBuf_[k];

@@ -130,6 +130,7 @@ class RadiationNetwork {
   std::vector<double> farWalls_;             // per owned: f sum_w B_iw (the walls' share)
   std::vector<NearSphere> nearBuf_;
   std::vector<double> sharesBuf_;
+  FarWork farWork_;
   std::vector<double> fEnv_, area_;
   mutable std::vector<double> t4_, t3_;      // per local, once per evaluation
   double env4_ = 0;
