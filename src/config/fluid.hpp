@@ -36,6 +36,10 @@ struct EnableCfdCoupling {
   std::optional<double> cellSize;            // default: 4 largest particle diameters
   double initialLiquidMass = 0;              // kg per cell
   std::optional<double> cellHeatCapacity;    // J/K per cell: fluid temperature evolves; unset = held
+  // With radiation: the free surface at liquidLevel radiates as a grey surface of this
+  // emissivity at fluidTemperature (a held fluid only); unset: it does not radiate.
+  std::optional<double> liquidEmissivity;
+  SourceLoc liquidEmissivityLoc;
 };
 
 }  // namespace meltdem::cmd

@@ -110,7 +110,8 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
           {"cell_heat_capacity", 1, "a number > 0 (J/K per cell)"},
           {"liquid_level", 1, "a height (along -gravity)"},
           {"drag_model", 1, "schiller_naumann or di_felice"},
-          {"liquid_cross_section", 1, "an area > 0 (m^2)"}});
+          {"liquid_cross_section", 1, "an area > 0 (m^2)"},
+          {"liquid_emissivity", 1, "a number in [0, 1]"}});
   cmd::EnableCfdCoupling f;
   f.loc = a.cmdLoc();
   if (c.cfd)
@@ -166,6 +167,16 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
     if (f.forces && !a.has("fluid_viscosity"))
       c.error(a.at(*a.keyToken("drag_model")), "drag_model needs fluid_viscosity: without it there is no drag",
               "add 'fluid_viscosity MU' (Pa s), or drop drag_model");
+  }
+  if (const Token* t = a.keyToken("liquid_emissivity")) {
+    f.liquidEmissivity = a.number("liquid_emissivity", Range{0, 1, false, false, "in [0, 1]", {}});
+    f.liquidEmissivityLoc = a.at(*t);
+    if (!a.has("liquid_level"))
+      c.error(a.at(*t), "liquid_emissivity makes the liquid's free surface radiate, but no liquid_level is given",
+              "add 'liquid_level H' (and fluid_density), or drop liquid_emissivity");
+    else if (a.has("cell_heat_capacity") || (!ranz && a.has("fluid_heat_capacity")))
+      c.error(a.at(*t), "liquid_emissivity needs a held fluid temperature: the radiation its surface exchanges would not reach the cells",
+              "drop cell_heat_capacity (the fluid is then held at fluid_temperature), or drop liquid_emissivity");
   }
   f.cellSize = a.number("cell_size", positive());
   if (auto v = a.number("initial_liquid_mass", nonNegative())) f.initialLiquidMass = *v;

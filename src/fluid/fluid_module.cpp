@@ -102,6 +102,12 @@ void FluidModule::sample(const ParticleStore&, MPI_Comm, ModuleSample& out) cons
   if (level_) out.columns.emplace_back("liquid_level", *level_);
 }
 
+std::optional<thermal::FreeSurface> FluidModule::radiatingSurface() const {
+  const double g = gravity_.norm();
+  if (!cfg_.liquidEmissivity || !level_ || !(g > 0)) return std::nullopt;
+  return thermal::FreeSurface{-gravity_ / g, *level_, cfg_.fluidTemperature, *cfg_.liquidEmissivity};
+}
+
 double FluidModule::wettedFraction(const ParticleStore& s, int i) const {
   if (!level_) return 1.0;
   const double g = gravity_.norm();

@@ -69,6 +69,7 @@ class FluidModule final : public Module, public thermal::Surroundings {
   double liquidMass() const override { return totalLiquid(*cells_); }
   double solidifiedMass() const override { return totalSolidified(*cells_); }
   double fluidHeat() const override { return fluid::fluidHeat(*cells_); }
+  std::optional<thermal::FreeSurface> radiatingSurface() const override;
   double maxGrowth() const override { return maxGrowth_; }
 
  private:

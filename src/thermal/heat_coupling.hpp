@@ -6,6 +6,9 @@
 //                 convective heat and the molten mass go (fluid/)
 // The heat module calls them inside its per-particle update in a fixed order (see
 // heat_module.cpp), so the sums are the same on any rank count.
+#include <optional>
+
+#include "core/vec3.hpp"
 #include "parallel/comm.hpp"
 #include "particles/particle_store.hpp"
 #include "thermal/shell_model.hpp"
@@ -57,6 +60,14 @@ class PhaseChange {
   virtual double liquidSpecificEnergy() const = 0;
 };
 
+// A liquid's free surface as radiation sees it: the plane up . x = level, opaque, grey
+// (emissivity) and held at `temperature`.
+struct FreeSurface {
+  Vec3 up{0, 0, 1};
+  double level = 0, temperature = 0, emissivity = 0;
+  bool operator==(const FreeSurface&) const = default;
+};
+
 class Surroundings {
  public:
   virtual ~Surroundings() = default;
@@ -78,6 +89,8 @@ class Surroundings {
   virtual double solidifiedMass() const = 0;
   virtual double fluidHeat() const = 0;
   virtual double maxGrowth() const = 0;
+  // The free surface, when it radiates (the deck gave it an emissivity).
+  virtual std::optional<FreeSurface> radiatingSurface() const { return std::nullopt; }
 };
 
 }  // namespace meltdem::thermal

@@ -118,9 +118,27 @@ void HeatModule::setTemperature(ParticleStore& s, int i, double T) {
 
 void HeatModule::setHeatSource(ParticleStore& s, int i, double watts) { s.col<double>(fSource_)[i] = watts; }
 
+void HeatModule::flushRadiationBooks(ParticleStore& s) {
+  double* booked = s.col<double>(fRadBooked_);
+  for (int i = 0; i < s.nOwned(); ++i) {
+    double* b = booked + 3 * static_cast<std::size_t>(i);
+    books_.radiated += b[0];
+    books_.radiatedEnv += b[1];
+    books_.radiatedPairs += b[2];
+    b[0] = b[1] = b[2] = 0;
+  }
+}
+
 void HeatModule::particleLeaving(const ParticleStore& s, int i) {
-  // A particle that leaves through a fixed boundary takes its heat and mass out of the run.
+  // A particle that leaves through a fixed boundary takes its heat and mass out of the run,
+  // and leaves its pending radiation books behind.
   books_.reference -= particleEnergy(s, i);
+  if (radiation_) {
+    const double* b = s.col<double>(fRadBooked_) + 3 * static_cast<std::size_t>(i);
+    books_.radiated += b[0];
+    books_.radiatedEnv += b[1];
+    books_.radiatedPairs += b[2];
+  }
   if (phase_) phase_->bookLeaving(s, i);
   gone_ = true;
 }
@@ -246,6 +264,7 @@ void HeatModule::afterContacts(StepContext& ctx) {
   const int subBefore = lastSubSteps_;
   updateConductances(ctx.store, ctx.comm, ctx.list, ctx.step, ctx.time, ctx.dt, false);
   integrate(ctx.store, ctx.comm, ctx.dt);
+  if (radiation_ && ctx.step % kFlushSteps == 0) flushRadiationBooks(ctx.store);
   const ParticleStore& s = ctx.store;
   std::string msg;
   if (bad_ >= 0) {
@@ -311,6 +330,7 @@ void HeatModule::evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborL
     for (int i = 0; i < s.size(); ++i) dry_[static_cast<std::size_t>(i)] = surroundings_->dryFraction(s, i);
   }
   radiation_->setDryShares(immersed ? dry_.data() : nullptr);
+  radiation_->setFreeSurface(surroundings_ ? surroundings_->radiatingSurface() : std::nullopt);
   radiation_->build(s, comm, list, contacts_.forces(), time);
   // The rates of the first heat sub-step come with the conductances (same temperatures).
   const std::size_t nl = static_cast<std::size_t>(s.size());
@@ -426,17 +446,21 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
       books_.wallHeat += h * network_.wallHeat()[static_cast<std::size_t>(i)];
       if (radLost) {
         const std::size_t ki = k * static_cast<std::size_t>(i);
-        books_.radiated += h * radLost[ki];
-        books_.radiatedEnv += h * radEnv[ki];
+        double* booked = s.col<double>(fRadBooked_) + 3 * static_cast<std::size_t>(i);
+        booked[0] += h * radLost[ki];
+        booked[1] += h * radEnv[ki];
         // What the other particles gave it, net (radIn is its whole gain: theirs less what it lost).
-        books_.radiatedPairs += h * std::max(0.0, radIn[ki] + radLost[ki]);
+        booked[2] += h * std::max(0.0, radIn[ki] + radLost[ki]);
       }
       bookConvection(i, conv);
     }
   }
   // Remnants below the threshold join the liquid of their cells (before the cells' exchange).
-  // A remnant selected ends the held rates.
-  if (phase_ && phase_->selectRemovals(s) > 0) gone_ = true;
+  // A remnant selected ends the held rates, and takes its pending radiation books with it.
+  if (phase_ && phase_->selectRemovals(s) > 0) {
+    gone_ = true;
+    if (radiation_) flushRadiationBooks(s);
+  }
   // Solidification from the cells and the exact exchange of this step's cell contributions.
   if (surroundings_) surroundings_->endStep(s, comm);
   if (phase_ && shell() && phase_->solidifies()) phase_->settleFreezing(s);
@@ -512,10 +536,20 @@ HeatBooks HeatModule::books(MPI_Comm comm, const ParticleStore& s) const {
     mn = std::min(mn, T[i]);
     mx = std::max(mx, T[i]);
   }
+  // The radiation books with what the particles hold of them.
+  ExactBook radiated = books_.radiated, radiatedEnv = books_.radiatedEnv, radiatedPairs = books_.radiatedPairs;
+  if (radiation_) {
+    const double* booked = s.col<double>(fRadBooked_);
+    for (int i = 0; i < n; ++i) {
+      radiated += booked[3 * static_cast<std::size_t>(i)];
+      radiatedEnv += booked[3 * static_cast<std::size_t>(i) + 1];
+      radiatedPairs += booked[3 * static_cast<std::size_t>(i) + 2];
+    }
+  }
   const std::vector<double> v = globalValues(
       comm, {thermal, books_.heatIn, books_.reference, sumT, mass, books_.molten, books_.removedMass, books_.massReference,
-             books_.liquidEnergy, books_.removedEnergy, books_.radiated, books_.wallHeat, books_.convected,
-             books_.radiatedEnv, books_.radiatedPairs});
+             books_.liquidEnergy, books_.removedEnergy, radiated, books_.wallHeat, books_.convected, radiatedEnv,
+             radiatedPairs});
   const double g[5] = {v[0], v[1], v[2], v[3], v[10]};
   const double meltG[6] = {v[4], v[5], v[6], v[7], v[8], v[9]};
   double gmn = kInf, gmx = -kInf;

@@ -45,12 +45,19 @@ class HeatModule final : public Module {
   void setSurroundings(Surroundings* s) { surroundings_ = s; }
   // Radiation (enable_radiation yes): its network joins the heat rates, every (sub-)step or
   // held over the radiation interval (radiation_interval.hpp) in held, a per-particle field
-  // of 2 doubles (the rate into the particle and what it sends to walls and surroundings, W)
-  // that migrates and is checkpointed.
-  void setRadiation(RadiationNetwork* r, FieldId held) {
+  // of 3 doubles (the rate into the particle, what it sends to walls and surroundings, and
+  // the surroundings' part, W) that migrates and is checkpointed. booked: 3 doubles per
+  // particle, the radiation books' part not yet added to them (J: radiated, to the
+  // surroundings, from other particles), migrated and checkpointed like held: each particle
+  // adds its own in plain doubles, and they join the exact books every kFlushSteps steps,
+  // when a particle leaves and at every sample, so the books stay exact sums on any rank
+  // count and a step pays three additions per particle, not three exact ones.
+  void setRadiation(RadiationNetwork* r, FieldId held, FieldId booked) {
     radiation_ = r;
     fRadHeld_ = held;
+    fRadBooked_ = booked;
   }
+  static constexpr std::int64_t kFlushSteps = 64;
   // Steps over which the radiative rates are held (1: every step), and whether they are now.
   int radiationInterval() const { return radInterval_; }
   bool radiationHeld() const { return holding_; }
@@ -110,6 +117,8 @@ class HeatModule final : public Module {
   // The radiative rates and conductances at the current temperatures (collective: the
   // network's build exchanges with the other ranks).
   void evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list, double time);
+  // Adds every particle's pending radiation books to the exact ones and clears them.
+  void flushRadiationBooks(ParticleStore& s);
   // This rank's explicit limits of the network (min C / sum H, s): [0] with the radiative
   // conductances radG (nullptr: none), [1] without them, [2] of radiation alone.
   void localLimits(const ParticleStore& s, const double* radG, double limit[3]) const;
@@ -125,7 +134,7 @@ class HeatModule final : public Module {
   std::vector<double> dry_;  // per local particle: the share of its surface above the liquid
   std::vector<double> radQ_, radLost_, radEnv_, radG_;
   bool radFresh_ = false;  // radQ_ and radLost_ hold the rates at the current temperatures
-  FieldId fRadHeld_ = -1;
+  FieldId fRadHeld_ = -1, fRadBooked_ = -1;
   static constexpr std::size_t kHeld = 3;  // values per particle in fRadHeld_: in, lost, lost to the surroundings
   int radInterval_ = 1;
   bool intervalChosen_ = false;  // the default interval is chosen once, at the first run

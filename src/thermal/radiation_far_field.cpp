@@ -67,7 +67,7 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
     g.t = std::min(g.tExit * (1 + 1e-12) + nudge, tMax);
     RayHit h;
     for (std::size_t k = 0; k < ns; ++k)
-      if (sc.surfaces[k].wall->rayHit(o, d, first ? 0.0 : nudge, g.t, sc.time, h)) {
+      if (sc.surfaces[k].hit(o, d, first ? 0.0 : nudge, g.t, sc.time, h)) {
         g.t = h.t;
         g.hit = h;
         g.hitSurface = static_cast<int>(k);

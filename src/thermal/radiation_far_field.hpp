@@ -33,9 +33,15 @@
 namespace meltdem::thermal {
 
 struct FarSurface {
-  const Wall* wall = nullptr;
+  const Wall* wall = nullptr;  // null: the plane n . x = offset (a liquid's free surface)
+  Vec3 n{0, 0, 1};
+  double offset = 0;
   double emissivity = 0;  // absorbed share of what reaches it (a sink)
   bool sink = true;       // held at a temperature; false: refractory, reflects everything
+  bool hit(const Vec3& o, const Vec3& d, double tMin, double tMax, double time, RayHit& h) const {
+    return wall ? wall->rayHit(o, d, tMin, tMax, time, h) : rayPlane(o, d, n, offset, tMin, tMax, h);
+  }
+  bool moves() const { return wall && wall->moves(); }
 };
 
 struct FarScene {

@@ -30,6 +30,11 @@ FieldId addReferenceField(ParticleStore& store) {
   // travels and is restarted with the particle.
   return store.addField({"radiation_reference", FieldType::Double, 4, kBorder | kMigrate | kCheckpoint});
 }
+FieldId addBookedField(ParticleStore& store) {
+  // Each particle's radiation books not yet added to the exact sums: its own, so they travel
+  // and are restarted with it.
+  return store.addField({"radiation_booked", FieldType::Double, 3, kMigrate | kCheckpoint});
+}
 FieldId addHeldField(ParticleStore& store) {
   // The rates held over the radiation interval (in, lost, lost to the surroundings): they
   // belong to the particle until the next evaluation, so they travel and are restarted with it.
@@ -44,7 +49,8 @@ RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::
                 cfg.surroundingsTemperature.value_or(cfg.initialParticleTemperature), cfg.radiationRays,
                 cfg.refractoryWalls},
                addScaleField(store), addReferenceField(store)) {
-  heat.setRadiation(&network_, addHeldField(store));
+  const FieldId held = addHeldField(store);
+  heat.setRadiation(&network_, held, addBookedField(store));
 }
 
 }  // namespace meltdem::thermal

@@ -185,14 +185,15 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
     if (flag[i] & kUsed) used_[static_cast<std::size_t>(i)] = sumPairFractions(i, afScaled_.data());
   setScene(comm, contacts, time);
   const std::size_t stride = scene_.surfaces.size() + 1;
-  const bool all = farStride_ != stride || farG_.size() != stride * static_cast<std::size_t>(n);
+  const bool all = farStride_ != stride || farG_.size() != stride * static_cast<std::size_t>(n) || free_ != freeSeen_;
+  freeSeen_ = free_;
   if (all) {
     farStride_ = stride;
     farG_.assign(stride * static_cast<std::size_t>(n), 0.0);
     farWalls_.assign(static_cast<std::size_t>(n), 0.0);
     fEnv_.assign(static_cast<std::size_t>(n), 0.0);
   }
-  const bool moving = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.wall->moves(); });
+  const bool moving = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.moves(); });
   for (int i = 0; i < n; ++i)
     if (all || moving || (flag[i] & kUsed)) traceFarField(s, i);
 }
@@ -208,11 +209,26 @@ void RadiationNetwork::setScene(const Comm& comm, const ContactForces& contacts,
   for (const auto& w : walls) {
     const bool sink = w->temperature().has_value();
     if (!sink && !set_.refractoryWalls) continue;
-    scene_.surfaces.push_back({w.get(), sink ? eps[static_cast<std::size_t>(w->material())] : 0.0, sink});
+    FarSurface f;
+    f.wall = w.get();
+    f.emissivity = sink ? eps[static_cast<std::size_t>(w->material())] : 0.0;
+    f.sink = sink;
+    scene_.surfaces.push_back(f);
     sinkT_.push_back(sink ? *w->temperature() : 0.0);
     sinkT4_.push_back(pow4(sinkT_.back()));
   }
   const Decomposition& dec = comm.decomposition();
+  if (free_) {
+    const double q = kLevelQuantum * (dec.hi() - dec.lo()).norm();
+    free_->level = std::round(free_->level / q) * q;
+    FarSurface f;
+    f.n = free_->up;
+    f.offset = free_->level;
+    f.emissivity = free_->emissivity;
+    scene_.surfaces.push_back(f);
+    sinkT_.push_back(free_->temperature);
+    sinkT4_.push_back(pow4(free_->temperature));
+  }
   scene_.lo = dec.lo();
   scene_.hi = dec.hi();
   scene_.periodic = dec.periodicFlags();

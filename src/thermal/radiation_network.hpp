@@ -39,6 +39,7 @@
 #include "neighbor/neighbor_list.hpp"
 #include "parallel/comm.hpp"
 #include "particles/particle_store.hpp"
+#include "thermal/heat_coupling.hpp"
 #include "thermal/radiation_far_field.hpp"
 #include "thermal/view_factor.hpp"
 
@@ -89,6 +90,11 @@ class RadiationNetwork {
   // by the smaller share of its two ends (so it stays antisymmetric), a particle's walls and
   // surroundings by its own. The array must stay valid until the next call.
   void setDryShares(const double* dry) { dry_ = dry; }
+  // A liquid's free surface that radiates (a sink like a wall held at a temperature), or
+  // none. Its level is taken to kLevelQuantum of the domain's diagonal: every particle is
+  // traced again when that changes, so the far field stays a function of the state alone.
+  static constexpr double kLevelQuantum = 1e-3;
+  void setFreeSurface(std::optional<FreeSurface> f) { free_ = f; }
   // The fraction of owned i's view that goes to the surroundings, and all its shares.
   double surroundingsFraction(int i) const { return fEnv_[static_cast<std::size_t>(i)]; }
   ViewShares viewShares(int i) const;
@@ -123,6 +129,7 @@ class RadiationNetwork {
   std::vector<double> pairF_, used_;         // per local: unscaled pair fractions, scaled fractions
   std::vector<double> viewSum_;              // per owned: unscaled fractions with the walls'
   std::vector<Link> links_;                  // per pair
+  std::optional<FreeSurface> free_, freeSeen_;  // this build's, and the one the far field was traced with
   FarScene scene_;                           // the surfaces rays meet, the domain
   std::vector<double> sinkT_, sinkT4_;       // per surface (0: refractory)
   std::size_t farStride_ = 0;                // surfaces + 1

@@ -35,6 +35,16 @@ bool rayPlane(const Vec3& o, const Vec3& d, int axis, double offset, double tMin
   return true;
 }
 
+bool rayPlane(const Vec3& o, const Vec3& d, const Vec3& n, double offset, double tMin, double tMax, RayHit& hit) {
+  const double dn = n.dot(d);
+  if (dn == 0) return false;
+  const double t = (offset - n.dot(o)) / dn;
+  if (!(t > tMin && t < tMax)) return false;
+  hit.t = t;
+  hit.n = dn > 0 ? Vec3(-n) : n;
+  return true;
+}
+
 bool rayCylinder(const Vec3& o, const Vec3& d, int axis, double a, double b, double R, double tMin, double tMax,
                  RayHit& hit) {
   const int i = (axis + 1) % 3, j = (axis + 2) % 3;

@@ -16,6 +16,8 @@ struct RayHit {
 bool raySphere(const Vec3& o, const Vec3& d, const Vec3& c, double r, double tMin, double tMax, RayHit& hit);
 // The plane x[axis] = offset, from either side.
 bool rayPlane(const Vec3& o, const Vec3& d, int axis, double offset, double tMin, double tMax, RayHit& hit);
+// The plane n . x = offset (n a unit vector), from either side.
+bool rayPlane(const Vec3& o, const Vec3& d, const Vec3& n, double offset, double tMin, double tMax, RayHit& hit);
 // The infinite cylinder of radius R about the line parallel to `axis` through (a, b) in the
 // other two axes (cyclic order), from either side.
 bool rayCylinder(const Vec3& o, const Vec3& d, int axis, double a, double b, double R, double tMin, double tMax,

@@ -278,3 +278,32 @@ TEST(RadiationEnclosure, RefractoryWallsSendEverythingToTheHotFloor) {
   std::printf("transparent walls: dT %.6e K vs %.6e K (1/6 of the view)\n", got, wantOpen);
   EXPECT_NEAR(got, wantOpen, 0.01 * wantOpen);
 }
+
+// A liquid's free surface (enable_cfd_coupling ... liquid_level 0 liquid_emissivity 0.3) held
+// at 1800 K, under a sphere at h = 5 r above it in the middle of the domain's section (side
+// 2a, a = 20 mm), open surroundings at the sphere's temperature: the surface absorbs eps_l of
+// the sphere's light that reaches it, the solid angle of the square F = atan(a^2 / (h sqrt(2
+// a^2 + h^2))) / pi, so the first step takes eps sigma A eps_l F (T_l^4 - T^4); what the
+// surface reflects leaves (back to the sphere: (1 - eps_l) r^2 / (8 h^2) = 0.35 %, times
+// (1 - eps) and eps_l again). Within 1 %, as the plate above.
+TEST(RadiationEnclosure, LiquidSurfaceRadiatesAtItsTemperature) {
+  const double a = 0.02, h = 5 * kR, T0 = 400, Tl = 1800, el = 0.3, dt = 1e-3;
+  const std::string deck =
+      head(-a, a, 1.0, "400 enable_radiation yes surroundings_temperature 400 radiation_rays 16384") +
+      fmt("enable_cfd_coupling fluid_temperature %g heat_transfer_coefficient 1000 fluid_density 7000 liquid_level 0 "
+          "liquid_emissivity %g\n",
+          Tl, el) +
+      fmt("enable_gravity\ncreate_particle template p position (0,0,%g) fixed yes\n", h) +
+      "simulation_timestep 1e-3\nsimulate time_steps 1\n";
+  auto sim = testsupport::runDeck(deck);
+  const double F = std::atan(a * a / (h * std::sqrt(2 * a * a + h * h))) / kPi;
+  const double want = dt * kEps * kStefanBoltzmann * kArea * el * F * (std::pow(Tl, 4) - std::pow(T0, 4)) / kCap;
+  const double got = temperatureOf(*sim) - T0;
+  std::printf("above a 1800 K liquid (eps_l %.1f, F %.5f): dT %.6e K vs %.6e K (%+.2e)\n", el, F, got, want, got / want - 1);
+  EXPECT_NEAR(got, want, 0.01 * want);
+  EXPECT_LT(std::abs(sim->heatBooks().energyError()), 1e-12);
+  // Without liquid_emissivity the surface does not radiate: the sphere exchanges nothing.
+  std::string dark = deck;
+  dark.erase(dark.find(" liquid_emissivity"), std::string(" liquid_emissivity 0.3").size());
+  EXPECT_EQ(temperatureOf(*testsupport::runDeck(dark)), T0);
+}
