@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <optional>
 #include <cstdio>
@@ -67,22 +68,42 @@ int runDeck(const std::string& deck, const std::string& out, const std::vector<s
   return 0;
 }
 
+// The command-line stop is checked before anything is read: a count or a time that cannot
+// be run is an error, not a run of 0 steps reported as done.
+void checkResumeStop(std::optional<std::int64_t> steps, std::optional<double> untilTime) {
+  if (steps && !(*steps >= 1 && *steps <= meltdem::kMaxResumeSteps))
+    throw meltdem::InputError(meltdem::SourceLoc{"--steps", 0, 0},
+                              "--steps " + std::to_string(*steps) + " is not a number of steps a resume can run",
+                              "give a whole number from 1 to 1e12");
+  if (untilTime && !std::isfinite(*untilTime))
+    throw meltdem::InputError(meltdem::SourceLoc{"--until-time", 0, 0}, "--until-time is not a finite time",
+                              "give the simulated time in seconds at which to stop, later than the checkpoint's");
+}
+
 int resume(const std::string& checkpoint, const std::string& out, std::optional<std::int64_t> steps,
-           std::optional<double> untilTime, bool quiet) {
+           std::optional<double> untilTime, bool allowChangedFiles, bool quiet) {
+  checkResumeStop(steps, untilTime);
   const meltdem::io::CheckpointInfo info = meltdem::io::inspectCheckpoint(checkpoint);
-  std::string text = info.deck, baseDir;
-  if (text.rfind("# deck_dir ", 0) == 0) {
-    const auto nl = text.find('\n');
-    baseDir = text.substr(11, nl == std::string::npos ? std::string::npos : nl - 11);
-    // Relative to the checkpoint's folder (absolute in files of earlier versions).
-    if (std::filesystem::path(baseDir).is_relative())
-      baseDir = (std::filesystem::absolute(checkpoint).parent_path() / baseDir).lexically_normal().string();
+  const meltdem::io::StoredSources sources = meltdem::io::readSourcesHeader(info.deck, checkpoint);
+  if (!allowChangedFiles) {
+    const auto changed = meltdem::io::changedSourceFiles(sources.files);
+    if (!changed.empty()) {
+      std::vector<meltdem::Diagnostic> diags;
+      for (const auto& c : changed)
+        diags.push_back({meltdem::SourceLoc{checkpoint, 0, 0},
+                         "the run this checkpoint continues read " + c.path + ", which has changed since: " + c.why,
+                         "restore the file, or resume with --allow-changed-files to go on with the files as they are now"});
+      throw meltdem::InputError(std::move(diags));
+    }
   }
   // The checkpoint holds the particles: read_particles files before it are not needed.
   meltdem::io::DeckOptions deckOpts;
   deckOpts.readParticleFiles = false;
-  meltdem::io::Deck parsed = meltdem::io::parseDeckString(text, checkpoint + ":deck", baseDir, deckOpts);
+  meltdem::io::Deck parsed = meltdem::io::parseDeckString(info.deck, checkpoint + ":deck", sources.folder, deckOpts);
   parsed.path = checkpoint;
+  // Carried on: a checkpoint of this resume names the same deck folder and files.
+  if (!sources.folder.empty()) parsed.folder = sources.folder;
+  parsed.files = sources.files;
   meltdem::RunOptions opts;
   opts.outDir = out;
   opts.quiet = quiet;
@@ -197,10 +218,13 @@ int main(int argc, char** argv) {
   std::optional<double> untilTime;
   auto* res = app.add_subcommand("resume", "continue a run from a checkpoint, with the deck stored in it");
   res->add_option("checkpoint", checkpoint, "the checkpoint file (.h5)")->required();
-  auto* optSteps = res->add_option("--steps", resumeSteps, "run this many more steps, then stop");
+  auto* optSteps = res->add_option("--steps", resumeSteps, "run this many more steps (1 to 1e12), then stop");
   res->add_option("--until-time", untilTime, "run until this simulated time (s), then stop")->excludes(optSteps);
   res->add_option("--out", out, "folder for logs, dumps and checkpoints (default: current folder)");
   res->add_flag("--quiet", quiet, "print only warnings and errors");
+  bool allowChanged = false;
+  res->add_flag("--allow-changed-files", allowChanged,
+                "resume even when a file the run read (deck, include, STL, CSV) has changed since");
 
   auto* inf = app.add_subcommand("info", "print what a checkpoint holds, run nothing");
   inf->add_option("checkpoint", checkpoint, "the checkpoint file (.h5)")->required();
@@ -220,7 +244,7 @@ int main(int argc, char** argv) {
     if (*run) rc = runDeck(deck, out, vars, quiet);
     else if (*check) rc = checkDeck(deck, vars);
     else if (*ver) rc = version();
-    else if (*res) rc = resume(checkpoint, out, resumeSteps, untilTime, quiet);
+    else if (*res) rc = resume(checkpoint, out, resumeSteps, untilTime, allowChanged, quiet);
     else if (*inf) rc = info(checkpoint, deckOnly);
   } catch (const meltdem::InputError& e) {
     printError(e.what());

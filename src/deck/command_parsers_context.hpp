@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "config/commands.hpp"
+#include "deck/deck_sources.hpp"
 #include "deck/deck_diagnostics.hpp"
 #include "deck/lexer.hpp"
 
@@ -51,6 +52,7 @@ struct ParseContext {
   std::optional<Seen> gridFixed;  // first of those, read_restart or simulate: no processors after
   bool timestepSeen = false;
   bool readParticleFiles = true;  // DeckOptions::readParticleFiles
+  std::vector<SourceFile>* files = nullptr;  // Deck::files: the particle files read
   std::vector<std::string> materialNames;
   std::map<std::string, int, std::less<>> materialIndex;  // name -> position in materialNames
   std::vector<std::optional<SourceLoc>> materialProps;  // per material: where given

@@ -3,6 +3,7 @@
 #include <limits>
 #include <unordered_set>
 
+#include "core/content_hash.hpp"
 #include "deck/command_parsers.hpp"
 #include "deck/command_parsers_common.hpp"
 #include "deck/deck_files.hpp"
@@ -202,8 +203,10 @@ void parseReadParticles(ParseContext& c, const CommandLine& cl) {
       else if (!readWholeFile(r.file, text, why))
         c.error(a.at(*t), "cannot read particle file " + shown(r.file) + ": " + why,
                 "paths are relative to the folder of the deck file");
-      else
+      else {
+        if (c.files) noteSourceFile(*c.files, r.file, contentHash(text));
         r.rows = parseParticleCsv(text, r.file, c.diags);
+      }
     }
   c.out.emplace_back(std::move(r));
 }

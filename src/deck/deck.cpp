@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "core/content_hash.hpp"
 #include "deck/deck_diagnostics.hpp"
 #include "deck/deck_files.hpp"
 #include "deck/deck_reader.hpp"
@@ -14,8 +15,9 @@ Deck run(std::string_view text, const std::string& name, const std::string& dir,
          const DeckOptions& opts) {
   Deck deck;
   deck.path = name;
+  deck.folder = absoluteFolder(dir);
   // The file's name, not its path: the text travels in checkpoints to other machines.
-  deck.resolvedText = "# meltdem resolved deck of " + std::filesystem::path(name).filename().string() + "\n";
+  deck.resolvedText = "# meltdem resolved deck of " + escapeLineText(std::filesystem::path(name).filename().string()) + "\n";
   DiagSink diags;
   try {
     DeckReader reader(diags, deck);
@@ -36,7 +38,12 @@ Deck parseDeckFile(const std::string& path, const DeckOptions& opts) {
   if (!readWholeFile(path, text, why))
     throw InputError(SourceLoc{path, 0, 0}, "cannot read deck file " + path + ": " + why,
                      "check the path given on the command line");
-  return run(text, path, folderOf(path), opts);
+  Deck deck = run(text, path, folderOf(path), opts);
+  std::vector<SourceFile> files;  // the deck first, then what it read, in order
+  noteSourceFile(files, path, contentHash(text));
+  files.insert(files.end(), deck.files.begin(), deck.files.end());
+  deck.files = std::move(files);
+  return deck;
 }
 
 Deck parseDeckString(const std::string& text, const std::string& name,

@@ -15,6 +15,7 @@
 
 #include "core/errors.hpp"
 #include "config/commands.hpp"
+#include "deck/deck_sources.hpp"
 
 namespace meltdem::io {
 
@@ -30,6 +31,8 @@ struct Deck {
   std::string path;                    // the top deck file as given
   std::vector<cmd::Command> commands;  // in deck order (includes flattened)
   std::string resolvedText;            // starts with a comment line naming the source file
+  std::string folder;                  // absolute: relative paths of the deck are taken from it
+  std::vector<SourceFile> files;       // every file read for it, by the parser and the set-up
 };
 
 Deck parseDeckFile(const std::string& path, const DeckOptions& opts);

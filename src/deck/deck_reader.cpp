@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "core/content_hash.hpp"
 #include "deck/command_parsers.hpp"
 #include "deck/deck_files.hpp"
 #include "deck/suggest.hpp"
@@ -40,7 +41,9 @@ std::vector<std::string> namesOf(const VarTable& vars) {
 }  // namespace
 
 DeckReader::DeckReader(DiagSink& diags, Deck& deck)
-    : diags_(diags), deck_(deck), ctx_(diags, deck.commands) {}
+    : diags_(diags), deck_(deck), ctx_(diags, deck.commands) {
+  ctx_.files = &deck.files;
+}
 
 void DeckReader::defineCommandLineVars(const DeckOptions& opts) {
   ctx_.readParticleFiles = opts.readParticleFiles;
@@ -234,7 +237,8 @@ void DeckReader::handleInclude(const LogicalLine& line, const std::string& dir) 
                  "include paths are relative to the folder of the including file");
     return;
   }
-  deck_.resolvedText += "# include " + path + "\n";
+  noteSourceFile(deck_.files, path, contentHash(text));
+  deck_.resolvedText += "# include " + escapeLineText(path) + "\n";
   includeStack_.push_back(key);
   const std::string subDir = folderOf(path);
   for (const LogicalLine& l : splitLogicalLines(text, path)) handleLine(l, subDir);

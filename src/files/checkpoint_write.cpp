@@ -209,7 +209,7 @@ void writeCheckpointWith(MPI_Comm comm, const std::string& path, const ParticleS
     deck = h5::createStringDataset(file, "deck", state.deck.size());
     h5::writeAttr(deck, "units", std::string());
     h5::writeAttr(deck, "description", std::string("the deck of the run, resolved (variables substituted), UTF-8; "
-                                                   "a first line '# deck_dir DIR' is the deck's folder relative to this file's"));
+                                                   "its first lines '# deck_dir DIR' and '# deck_file HASH PATH' name the deck's folder and the files it read"));
   });
   ls.step([&] { h5::checkOk(H5Fflush(file, H5F_SCOPE_GLOBAL), "cannot flush " + tmp); });
 

@@ -31,7 +31,7 @@ void CheckpointCoordinator::writeRestart(const std::string& path) {
   records.reserve(sc_.history.size());
   sc_.history.forEachSorted([&](std::int64_t id, const HistoryEntry& e) { records.push_back({id, e.partner, e.spring}); });
   io::CheckpointState st;
-  const bool inSimulate = loop_->inSimulate;
+  const bool inSimulate = loop_->inSimulate && !pastDeckEnd;
   st.ints["step"] = {sc_.step};
   st.ints["command_index"] = {static_cast<std::int64_t>(commandIndex)};
   st.ints["in_simulate"] = {inSimulate ? 1 : 0};
@@ -62,14 +62,9 @@ void CheckpointCoordinator::writeRestart(const std::string& path) {
   for (auto& m : sc_.modules) m->save(sc_.store, sc_.mpi, st);
   // Cut planes: a resume on the same rank count continues with the balanced decomposition.
   for (int a = 0; a < 3; ++a) st.reals["cuts_" + std::string(1, static_cast<char>('x' + a))] = sc_.comm->decomposition().cuts(a);
-  // The folder of the original deck relative to the checkpoint's own, so a resume can find
-  // files the deck names, and the file names no machine's absolute paths.
-  std::error_code ec;
-  const auto deckDir = std::filesystem::absolute(std::filesystem::path(deck_.path).parent_path(), ec);
-  const auto fileDir = std::filesystem::absolute(std::filesystem::path(path).parent_path(), ec);
-  std::filesystem::path rel = deckDir.lexically_relative(fileDir);
-  if (rel.empty()) rel = ".";
-  st.deck = "# deck_dir " + rel.generic_string() + "\n" + deck_.resolvedText;
+  // The deck's folder and the files it read, absolute: a resume from any folder finds the
+  // same files (and notices one edited since), and so does a resume of this file's resume.
+  st.deck = io::sourcesHeader(deck_.folder, deck_.files) + deck_.resolvedText;
   io::writeCheckpoint(sc_.mpi, path, sc_.store, records, st);
   sc_.log.info("step " + std::to_string(sc_.step) + ": checkpoint " + path + " (" + std::to_string(sc_.globalCount()) + " particles)");
 }

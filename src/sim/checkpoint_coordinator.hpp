@@ -50,6 +50,7 @@ class CheckpointCoordinator {
   std::string outPath(const std::string& file) const;
 
   std::size_t commandIndex = 0;  // deck command being executed
+  bool pastDeckEnd = false;      // the steps of a resume's --steps / --until-time after the deck
   Schedule restartSchedule, dumpSchedule;
 
  private:

@@ -95,8 +95,16 @@ void Simulation::run() {
       throw InputError(SourceLoc{"--until-time", 0, 0}, b, "give a later time, or resume an earlier checkpoint");
     }
     if (opts_.resumeSteps) loop_.stopAtStep = sc_.step + *opts_.resumeSteps;
-    if (opts_.resumeUntilTime)
-      loop_.stopAtStep = sc_.step + std::max<std::int64_t>(0, std::llround((*opts_.resumeUntilTime - sc_.time) / sc_.settings.timestep->dt));
+    if (opts_.resumeUntilTime) {
+      const double steps = std::round((*opts_.resumeUntilTime - sc_.time) / sc_.settings.timestep->dt);
+      if (!(steps >= 1 && steps <= static_cast<double>(kMaxResumeSteps))) {
+        char b[320];
+        std::snprintf(b, sizeof b, "--until-time %.9g s is %.3g steps of %.4g s after the checkpoint's time %.9g s: a resume runs 1 to 1e12 steps",
+                      *opts_.resumeUntilTime, steps, sc_.settings.timestep->dt, sc_.time);
+        throw InputError(SourceLoc{"--until-time", 0, 0}, b, "give a time at least one step after the checkpoint's, within 1e12 steps");
+      }
+      loop_.stopAtStep = sc_.step + static_cast<std::int64_t>(steps);
+    }
   };
   try {
     runCommands(resumeAt.has_value(), resumeAt.value_or(0), resumeInSimulate, resumeLeft, load);
@@ -136,7 +144,13 @@ void Simulation::runCommands(bool resuming, std::size_t resumeAt, bool resumeInS
   }
   if (resuming) load();  // the checkpoint was taken after the last command
   // --steps / --until-time beyond the deck's end: keep going with the last settings.
-  if (loop_.stopAtStep && sc_.step < *loop_.stopAtStep) advance(*loop_.stopAtStep - sc_.step);
+  if (loop_.stopAtStep && sc_.step < *loop_.stopAtStep) {
+    // A checkpoint of these steps is past the deck's end: resumed, it is done unless its
+    // own resume asks for more.
+    checkpoints_.commandIndex = deck_.commands.size();
+    checkpoints_.pastDeckEnd = true;
+    advance(*loop_.stopAtStep - sc_.step);
+  }
 }
 
 void Simulation::writeSummary() {

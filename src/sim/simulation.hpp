@@ -26,6 +26,9 @@ namespace meltdem {
 using thermal::HeatBooks;
 #endif
 
+// The most steps a resume's --steps (or --until-time) may ask for, as for simulate.
+inline constexpr std::int64_t kMaxResumeSteps = 1'000'000'000'000;
+
 struct RunOptions {
   std::string outDir = ".";
   bool quiet = false;

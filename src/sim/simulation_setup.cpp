@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/content_hash.hpp"
 #include "core/errors.hpp"
 #include "core/features.hpp"
 #include "core/format.hpp"
@@ -40,7 +41,7 @@ InputError meshError(const cmd::MeshWall& c, const InputError& e) {
 // Every rank reads the whole file (the mesh is small beside the particles); the reader's
 // warnings are printed once, by the log's rank. Errors point at the deck line.
 std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vector<cmd::ParticleTemplate>& templates,
-                                          const Log& log) {
+                                          const Log& log, std::vector<io::SourceFile>& filesRead) {
   StlTransform tf;
   tf.scale = c.scale;
   tf.rotationAxis = c.rotationAxis;
@@ -52,6 +53,7 @@ std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vec
   } catch (const InputError& e) {
     throw meshError(c, e);
   }
+  io::noteSourceFile(filesRead, c.file, r.contentHash);
   for (const StlWarning& w : r.warnings) log.warn(w.message);
   if (r.mesh.triangles.empty()) throw InputError(c.loc, "mesh " + c.name + ": " + c.file + " holds no triangles");
   const TriangleSizes sz = summarizeTriangleSizes(r.mesh);
@@ -151,7 +153,7 @@ void Simulation::apply(const cmd::Command& command) {
             sc_.forcesValid = false;
           },
           [&](const cmd::MeshWall& c) {
-            S.walls.push_back(buildMeshWall(c, S.templates, sc_.log));
+            S.walls.push_back(buildMeshWall(c, S.templates, sc_.log, deck_.files));
             sc_.wallsChanged = true;
             sc_.forcesValid = false;
           },
@@ -462,6 +464,7 @@ void Simulation::readParticles(const cmd::ReadParticles& given) {
       throw InputError(given.loc, "cannot read particle file '" + given.file + "': " + why,
                        "paths are relative to the folder of the deck file");
     io::DiagSink diags;
+    io::noteSourceFile(deck_.files, given.file, contentHash(text));
     read.rows = io::parseParticleCsv(text, given.file, diags);
     if (!diags.empty()) throw InputError(diags.take());
   }

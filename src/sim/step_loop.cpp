@@ -263,10 +263,14 @@ void StepLoop::balanceLoad() {
   sc_.log.info(b);
 }
 
-void StepLoop::runSteps(std::int64_t nSteps, const std::function<void()>& afterStep) {
+void StepLoop::runSteps(std::int64_t commandSteps, const std::function<void()>& afterStep) {
+  // A resume's --steps / --until-time stops the loop early, but the command keeps its own
+  // count: a checkpoint written on the way stores the steps the deck has left, so resuming
+  // it runs the deck to its end.
+  std::int64_t nSteps = commandSteps;
   if (stopAtStep) nSteps = std::max<std::int64_t>(0, std::min(nSteps, *stopAtStep - sc_.step));
   inSimulate = true;
-  stepsLeftInCommand = nSteps;
+  stepsLeftInCommand = commandSteps;
   lostThisRun_ = 0;
   lostReported_ = false;
   const WallTimer runTimer;
@@ -299,7 +303,7 @@ void StepLoop::runSteps(std::int64_t nSteps, const std::function<void()>& afterS
   bool adding = false;
   for (auto& m : sc_.modules) adding = adding || m->addsParticles();
   for (std::int64_t k = 0; k < nSteps; ++k) {
-    stepsLeftInCommand = nSteps - k - 1;
+    stepsLeftInCommand = commandSteps - k - 1;
     particleSteps += s.nOwned();
     const DriftResult drift = kickAndDrift(s, sc_.dt, s.col<Vec3>(sc_.fXRef), implicitDrag());
     // The overlap of the last force evaluation rides on this reduction (no extra collective);

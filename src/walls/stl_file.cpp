@@ -16,6 +16,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "core/content_hash.hpp"
 #include "core/errors.hpp"
 
 namespace meltdem {
@@ -387,7 +388,9 @@ StlReadResult readStl(const std::string& path, const StlTransform& transform) {
          "check the file's read permission");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) fail(path, 0, 0, "error while reading the STL file", "check the file and the disk");
-  return parseStl(bytes, path, transform);
+  StlReadResult r = parseStl(bytes, path, transform);
+  r.contentHash = meltdem::contentHash(bytes);
+  return r;
 }
 
 namespace {

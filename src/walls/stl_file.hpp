@@ -51,6 +51,7 @@ struct StlReadResult {
   // index in mesh.triangles -> 1-based facet number in the file (drops shift the numbering)
   std::vector<int> facetOfTriangle;
   std::vector<StlWarning> warnings;  // one per dropped degenerate facet
+  std::string contentHash;           // readStl: of the bytes read (core/content_hash.hpp)
 };
 
 // Relative area below which a triangle counts as degenerate (see above). Single-precision

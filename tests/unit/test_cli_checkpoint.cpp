@@ -58,13 +58,13 @@ TEST(CliCheckpoint, ResumeContinuesTheStoredDeck) {
   EXPECT_EQ(early.code, 1) << early.output;
   EXPECT_NE(early.output.find("before the checkpoint's time 0.003"), std::string::npos) << early.output;
 
-  // The stored deck: the resolved text under a header that names the deck's folder relative
-  // to the checkpoint's (no absolute path of this machine).
+  // The stored deck: the resolved text under a header that names the deck's folder and
+  // each file it read, absolute (a resume from any folder finds them) with a content hash.
   const Result stored = run("info --deck " + (d / "b" / "half.h5").string());
   EXPECT_EQ(stored.code, 0) << stored.output;
-  EXPECT_EQ(stored.output.rfind("# deck_dir ..\n", 0), 0u) << stored.output;
+  EXPECT_EQ(stored.output.rfind("# deck_dir " + d.string() + "\n# deck_file ", 0), 0u) << stored.output;
+  EXPECT_NE(stored.output.find(" " + (d / "split.in").string() + "\n"), std::string::npos) << stored.output;
   EXPECT_NE(stored.output.find("write_restart half.h5"), std::string::npos) << stored.output;
-  EXPECT_EQ(stored.output.find(d.string()), std::string::npos) << stored.output;
   const Result info = run("info " + (d / "b" / "half.h5").string());
   EXPECT_EQ(info.code, 0) << info.output;
   for (const char* w : {"format version 1", "step 300", "300 particles", "x (3", "force"}) EXPECT_NE(info.output.find(w), std::string::npos) << w << "\n" << info.output;
