@@ -9,6 +9,7 @@
 // id_NAME.torque_x/y/z: the force and torque the particles exert on it (torque about the
 // origin, or about the rotation axis point of a rotating mesh), summed in a fixed order so
 // the numbers are the same on any rank count (contact/wall_loads.hpp).
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,7 +40,10 @@ class ContactModule final : public Module {
   std::vector<std::string> columns() const override;
   void sample(const ParticleStore& store, MPI_Comm comm, ModuleSample& out) const override;
 
-  void contactForces(StepContext& ctx) override { forces_->compute(ctx.store, ctx.list, ctx.dt); }
+  void contactForces(StepContext& ctx) override {
+    forces_->compute(ctx.store, ctx.list, ctx.dt);
+    heldLoads_.clear();
+  }
   void beforeListChange(const ParticleStore& s, const NeighborList& list, ContactHistoryStore& out) override {
     if (forces_) forces_->save(s, list, out);
   }
@@ -51,7 +55,15 @@ class ContactModule final : public Module {
   // the list is built (a module's prepareRun).
   void setWallReach(double reach) { wallReach_ = reach; }
 
+  // The wall loads of the checkpoint's step: a resume takes no force evaluation before its
+  // first log line, which then shows the loads the uninterrupted run showed there.
+  void save(const ParticleStore& store, MPI_Comm comm, SavedState& out) const override;
+  void load(const SavedState& in, int rank, const SourceLoc& loc) override;
+
  private:
+  // Force then torque on wall k (collective), or what a checkpoint held until the next step.
+  std::vector<double> wallLoad(std::size_t k, const ParticleStore& store, MPI_Comm comm) const;
+  std::map<std::string, std::vector<double>> heldLoads_;  // by wall name
   double wallReach_ = 0;
   std::unique_ptr<MaterialTable> materials_;
   std::unique_ptr<ContactForces> forces_;

@@ -100,6 +100,9 @@ DatasetDoc describeDataset(std::string_view group, std::string_view name) {
   else if (group == "state/int") e = find(kInts, name);
   else if (group == "state") {
     if (name == "error_books") return {"", std::string("live error measures, in order: ") + errorBookNames()};
+    if (name.rfind("wall_load_", 0) == 0)
+      return {"N, N m", "force (x, y, z) and torque (x, y, z) the particles exert on mesh " + std::string(name.substr(10)) +
+                            " at this step, for the first log line of a resume"};
     e = find(kState, name);
   } else if (group == "fluid") {
     if (name == "grid")

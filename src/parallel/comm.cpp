@@ -33,7 +33,7 @@ void Comm::exchangeBytes(int sendRank, const std::vector<unsigned char>& out, in
 }
 
 MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, bool wrap,
-                           const std::function<void(int)>& beforeRemove) {
+                           const std::function<void(int)>& beforeRemove, bool removeLost) {
   MigrateResult result;
   store.clearGhosts();
   swaps_.clear();
@@ -53,7 +53,7 @@ MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, boo
         if (!wrap) continue;
         if (c >= hi[a]) c -= len[a];
         else if (c < lo[a]) c += len[a];
-      } else if (c < lo[a] || c > hi[a]) {
+      } else if ((c < lo[a] || c > hi[a]) && removeLost) {
         lost = true;
       }
     }

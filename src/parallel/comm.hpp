@@ -7,7 +7,9 @@
 //                    (contact histories). With wrap = true periodic coordinates are wrapped
 //                    into the box first; without, a particle slightly past a periodic face
 //                    stays with the edge slab (its image reaches the far side as a ghost).
-//                    Particles beyond a fixed boundary are removed and reported.
+//                    Particles beyond a fixed boundary are removed and reported, unless
+//                    removeLost is false: then they stay, with the rank nearest to them
+//                    (a resume keeps them until the rebuild the uninterrupted run removes them at).
 //   exchangeGhosts() drops all ghosts and builds copies of every particle within `cutoff`
 //                    of a face, edge or corner of a neighbour (and of this rank's own
 //                    periodic images), axis by axis: x, then y including the x ghosts, then z.
@@ -56,7 +58,7 @@ class Comm {
   Decomposition& decomposition() { return decomp_; }
 
   MigrateResult migrate(ParticleStore& store, MigrationPayload* payload, bool wrap = true,
-                        const std::function<void(int)>& beforeRemove = {});
+                        const std::function<void(int)>& beforeRemove = {}, bool removeLost = true);
   void exchangeGhosts(ParticleStore& store, double cutoff);
   void updateGhosts(ParticleStore& store, const std::vector<FieldId>& fields);
   void reverseSum(ParticleStore& store, const std::vector<FieldId>& fields);

@@ -77,7 +77,9 @@ void CheckpointCoordinator::loadRestart(const std::string& path, const SourceLoc
   validateLoaded(path, loc, st);
   // The file's slab goes to the ranks owning each particle (no wrap: bits stay as written).
   sc_.store.clearGhosts();
-  sc_.comm->migrate(sc_.store, nullptr, false);
+  sc_.comm->migrate(sc_.store, nullptr, false, {}, false);
+  // A particle past a fixed boundary stays: the uninterrupted run removes (and counts) it
+  // at its next rebuild, and until then it still touches its neighbours.
   // Each record goes to the rank that now owns its particle (through a directory rank by
   // id), so no rank holds more than its share of the file's contacts. The history store is
   // keyed by (id, partner): the order records arrive in does not matter.

@@ -132,6 +132,7 @@ void Simulation::runCommands(bool resuming, std::size_t resumeAt, bool resumeInS
       resuming = false;
       load();
       if (resumeInSimulate) {
+        loop_.keepLostAtNextRebuild = true;
         loop_.prepareRun(std::get<cmd::Simulate>(c).loc);
         loop_.runSteps(resumeLeft, [&] {
           if (opts_.onStep) opts_.onStep(*this);

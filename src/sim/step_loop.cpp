@@ -129,9 +129,10 @@ void StepLoop::rebuild(bool scheduled) {
     }
   }
   invalidateList();
-  const MigrateResult lost = sc_.comm->migrate(s, &sc_.history, scheduled, [&](int i) {
-    for (auto& m : sc_.modules) m->particleLeaving(s, i);
-  });
+  const MigrateResult lost = sc_.comm->migrate(
+      s, &sc_.history, scheduled, [&](int i) { for (auto& m : sc_.modules) m->particleLeaving(s, i); },
+      scheduled || !keepLostAtNextRebuild);
+  keepLostAtNextRebuild = false;
   // Lost particles are reported by id; NaN positions are failures, not losses.
   bool nanLost = false;
   std::string msg;

@@ -40,6 +40,9 @@ class StepLoop {
   double listReach(double rmax) const;
 
   std::optional<std::int64_t> stopAtStep;
+  // A resume's own rebuild (one the uninterrupted run does not do) keeps the particles past
+  // a fixed boundary, which that run removes at its next rebuild.
+  bool keepLostAtNextRebuild = false;
   std::int64_t stepsLeftInCommand = 0;  // of the simulate being executed
   bool inSimulate = false;
   bool interrupted = false;  // the run stopped at a signal (a checkpoint was written)

@@ -1,6 +1,7 @@
 // Restart identity (issue 33, item 1): a resume continues the run it names, with the files
 // that run read, from any folder and through any number of resumes; its command-line stop
-// is a stop, not the deck's end.
+// is a stop, not the deck's end; and it continues the uninterrupted run exactly, beads on
+// their way out of the domain and the log's mesh loads included.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -116,6 +117,17 @@ TEST(RestartIdentity, BareDeckNameResumesWithItsMeshThroughGenerations) {
   EXPECT_EQ(summaryValue(d / "g2", "checksum"), straight) << second.output;
   EXPECT_EQ(summaryValue(d / "g2", "step"), "800");
 
+  // The first log row of a resume carries the mesh's load at the checkpoint's step, as the
+  // straight run's row there does (not 0: the resume takes no force evaluation first).
+  const auto straightRows = column(d / "o" / "thermo.csv", "id_floor.force_z");
+  const auto resumedRows = column(d / "g2" / "thermo.csv", "id_floor.force_z");
+  ASSERT_FALSE(resumedRows.empty());
+  EXPECT_EQ(resumedRows.front().first, 500);
+  std::string atCheckpoint;
+  for (const auto& [step, v] : straightRows)
+    if (step == 500) atCheckpoint = v;
+  EXPECT_NE(std::stod(resumedRows.front().second), 0.0);
+  EXPECT_EQ(resumedRows.front().second, atCheckpoint);
 }
 
 // A file the run read (the deck, an include, the STL, a particle CSV) edited before the
@@ -191,5 +203,28 @@ TEST(RestartIdentity, TheCommandLineStopNeverBecomesTheDecksEnd) {
     const Result r = launchIn(d, "resume o/cp_100.h5 " + c.args + " --quiet --out z");
     EXPECT_EQ(r.code, 1) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+// Beads fall out through the open bottom of the box. A checkpoint holds some already past
+// the boundary (the next rebuild removes them): a resume keeps them until then, so it
+// counts every lost bead and ends in the straight run's bits, on 1 and 2 ranks.
+TEST(RestartIdentity, OutflowContinuesExactlyAcrossAResume) {
+  const fs::path d = tempDir("outflow");
+  std::string text = meltdem::testsupport::packedBedDeck(
+      150, "restart every_time 1e-2 file cp_%s.h5 keep 20\nsimulate time_steps 6000\n");
+  text.erase(text.find("primitive_wall"), text.find('\n', text.find("primitive_wall")) + 1 - text.find("primitive_wall"));
+  std::ofstream(d / "run.in") << text;
+  ASSERT_EQ(launchIn(d, "run run.in --quiet --out o").code, 0);
+  const std::string lost = summaryValue(d / "o", "lost_particles"), sum = summaryValue(d / "o", "checksum");
+  ASSERT_NE(lost, "0");
+  for (int k = 1; k <= 5; ++k) {
+    const int ranks = k % 2 ? 1 : 2;
+    const std::string cp = "o/cp_" + std::to_string(1000 * k) + ".h5";
+    const fs::path out = d / ("r" + std::to_string(k));
+    const Result r = launchIn(d, "resume " + cp + " --quiet --out " + out.string(), ranks);
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_EQ(summaryValue(out, "lost_particles"), lost) << cp << " on " << ranks << " rank(s)";
+    EXPECT_EQ(summaryValue(out, "checksum"), sum) << cp << " on " << ranks << " rank(s)";
   }
 }
