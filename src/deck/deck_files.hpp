@@ -1,6 +1,7 @@
 #pragma once
 // File access for the deck parser. Contract: readWholeFile never throws; it fails for a
-// missing/unreadable path, a directory, or a file above kMaxDeckFileBytes (a deck or a
+// missing/unreadable path, a directory, anything but a regular file (a pipe, a device),
+// or a file above kMaxDeckFileBytes (a deck or a
 // particle CSV that large is a mistake, and reading it would only burn memory).
 // resolvePath joins a relative path onto the folder of the file that names it.
 #include <cstddef>

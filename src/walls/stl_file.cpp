@@ -382,6 +382,9 @@ StlReadResult readStl(const std::string& path, const StlTransform& transform) {
          "check the path; a relative path is taken from the working directory");
   if (std::filesystem::is_directory(status))
     fail(path, 0, 0, "STL path is a directory, not a file", "name the .stl file itself");
+  // A pipe nobody writes to would block the read for ever, and each rank would get other bytes.
+  if (!std::filesystem::is_regular_file(status))
+    fail(path, 0, 0, "STL path is not a regular file (a pipe or a device)", "copy the mesh into a .stl file and name that");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     fail(path, 0, 0, std::string("cannot open the STL file: ") + std::strerror(errno),

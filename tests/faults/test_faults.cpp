@@ -115,14 +115,39 @@ TEST(Faults, FullDiskIsARuntimeFailureAndKeepsTheLastCheckpoint) {
   EXPECT_TRUE(allRead) << "a checkpoint left behind is not readable:\n" << infos;
 }
 
-TEST(Faults, IncludeOfAPipeNobodyWritesToEndsInBoundedTime) {
+// A pipe (or a device) as an include, a mesh or a particle file: refused at the deck line
+// that names it, at once. Read, it could block for ever (nobody writes to it) or give
+// each rank other bytes (/dev/stdin on two ranks).
+TEST(Faults, PipesAsIncludeMeshOrParticleFileAreRefused) {
   const fs::path d = tempDir("fifo");
-  ASSERT_EQ(::mkfifo((d / "pipe.in").c_str(), 0600), 0);
-  std::ofstream(d / "run.in") << "include pipe.in\n" << deck(50, "simulate time_steps 10\n");
-  const Result r = launch("check " + (d / "run.in").string(), 1, 60);
-  EXPECT_EQ(r.code, 1) << r.output;
-  EXPECT_NE(r.output.find("nobody wrote to"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("run.in:1:"), std::string::npos) << r.output;
+  ASSERT_EQ(::mkfifo((d / "pipe").c_str(), 0600), 0);
+  std::string csv = deck(50, "simulate time_steps 10\n");
+  csv.replace(csv.find("insertion"), csv.find('\n', csv.find("insertion")) - csv.find("insertion"), "read_particles file pipe template b");
+  std::string mesh = deck(50, "simulate time_steps 10\n");
+  mesh.replace(mesh.find("primitive_wall"), mesh.find('\n', mesh.find("primitive_wall")) - mesh.find("primitive_wall"),
+               "mesh id floor file pipe material m");
+  struct Case {
+    const char* name;
+    std::string text, at, says;
+  };
+  const std::vector<Case> cases = {
+      {"include", "include pipe\n" + deck(50, "simulate time_steps 10\n"), "run.in:1:", "is not a regular file (a pipe)"},
+      {"stdin", "include /dev/stdin\n" + deck(50, "simulate time_steps 10\n"), "run.in:1:", "is not a regular file"},
+      {"csv", csv, "run.in:9:", "is not a regular file (a pipe)"},
+      {"mesh", mesh, "run.in:5:", "not a regular file"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(d / "run.in") << c.text;
+    // The mesh is read at set-up, which a run on 2 ranks also goes through.
+    std::vector<std::string> how = {"check " + (d / "run.in").string()};
+    if (std::string(c.name) == "mesh") how.push_back("run " + (d / "run.in").string() + " --quiet --out " + (d / "o").string());
+    for (const std::string& args : how) {
+      const Result r = launch(args, args[0] == 'r' ? 2 : 1, 30);
+      EXPECT_EQ(r.code, 1) << c.name << " " << args << "\n" << r.output;
+      EXPECT_NE(r.output.find(c.at), std::string::npos) << c.name << "\n" << r.output;
+      EXPECT_NE(r.output.find(c.says), std::string::npos) << c.name << "\n" << r.output;
+    }
+  }
 }
 
 // A checkpoint damaged value by value: each is an input error naming what is wrong (exit 1),
