@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "core/interrupt.hpp"
 #include "files/checkpoint.hpp"
 #include "files/h5_util.hpp"
 #include "files/mesh_xdmf.hpp"
@@ -24,6 +25,7 @@ std::string CheckpointCoordinator::outPath(const std::string& file) const {
 }
 
 void CheckpointCoordinator::writeRestart(const std::string& path) {
+  const UncutSection whole;  // a signal's deadline waits: no torn NAME.tmp
   // Live histories go to the store (the list stays valid: the run goes on).
   if (sc_.listValid)
     for (auto& m : sc_.modules) m->beforeListChange(sc_.store, sc_.list, sc_.history);
@@ -76,10 +78,10 @@ void CheckpointCoordinator::loadRestart(const std::string& path, const SourceLoc
   const io::CheckpointState& st = r.state;
   validateLoaded(path, loc, st);
   // The file's slab goes to the ranks owning each particle (no wrap: bits stay as written).
-  sc_.store.clearGhosts();
-  sc_.comm->migrate(sc_.store, nullptr, false, {}, false);
   // A particle past a fixed boundary stays: the uninterrupted run removes (and counts) it
   // at its next rebuild, and until then it still touches its neighbours.
+  sc_.store.clearGhosts();
+  sc_.comm->migrate(sc_.store, nullptr, false, {}, false);
   // Each record goes to the rank that now owns its particle (through a directory rank by
   // id), so no rank holds more than its share of the file's contacts. The history store is
   // keyed by (id, partner): the order records arrive in does not matter.
@@ -248,6 +250,7 @@ void CheckpointCoordinator::endOfRun() {
 }
 
 void CheckpointCoordinator::dumpNow() {
+  const UncutSection whole;
   checkOutputs();
   // writeDump creates the folder, and a failure there ends every rank with its name.
   const std::string dir = outPath(sc_.settings.output->folder);

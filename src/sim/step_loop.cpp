@@ -315,6 +315,7 @@ void StepLoop::runSteps(std::int64_t commandSteps, const std::function<void()>& 
                        sc_.contact->forces().stats().maxOverlapRatio, growth},
            global[5];
     MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_MAX, sc_.mpi);
+    if (global[2] > 0) interruptTaken();  // this step ends with the checkpoint: no deadline
     guards_.checkOverlap(global[3], sc_.step);
     sc_.radiusGrowth += global[4];
     ++sc_.step;
