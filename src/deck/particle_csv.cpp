@@ -48,7 +48,8 @@ std::vector<cmd::ReadParticles::Row> parseParticleCsv(std::string_view text,
   std::unordered_map<std::int64_t, int> idLine;
   bool headerOk = true, haveHeader = false;
   int lineNo = 0;
-  std::size_t pos = 0;
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name.
+  std::size_t pos = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
   while (pos <= text.size()) {
     std::size_t nl = text.find('\n', pos);
     if (nl == std::string_view::npos) nl = text.size();

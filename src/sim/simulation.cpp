@@ -190,8 +190,28 @@ void Simulation::writeSummary() {
                  "cannot write " + (std::filesystem::path(opts_.outDir) / "summary.json").string() + ": the disk is full or the folder is gone");
 }
 
+void Simulation::checkPulseIntervals() const {
+  // A pulse owes what earlier ones did not place, so every pulse due is taken in turn: the
+  // count per step is the work, refused before step 1 when no run could finish it.
+  constexpr double kMaxPulsesPerStep = 1000;
+  if (!sc_.settings.timestep) return;
+  const double dt = sc_.settings.timestep->dt;
+  for (const auto& [loc, every] : pulseIntervals_) {
+    if (dt / every <= kMaxPulsesPerStep) continue;
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "insert_every_time %.4g s owes %.3g pulses at every time step of %.4g s, more than the %.0f a step may take", every,
+                  dt / every, dt, kMaxPulsesPerStep);
+    char h[160];
+    std::snprintf(h, sizeof h, "give insert_every_time at least %.4g s (dt / %.0f); one pulse per step or fewer is usual", dt / kMaxPulsesPerStep,
+                  kMaxPulsesPerStep);
+    throw InputError(loc, b, h);
+  }
+}
+
 void Simulation::simulate(const cmd::Simulate& c) {
   ensureDomain(c.loc);
+  checkPulseIntervals();
   loop_.prepareRun(c.loc);
   std::int64_t n = 0;
   if (c.timeSteps) {

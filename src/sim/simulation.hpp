@@ -103,8 +103,11 @@ class Simulation {
   void enableFluid(const cmd::EnableCfdCoupling& c);
   void setProperty(const cmd::SetParticleProperty& c);
   void writeSummary();
+  // Rate insertions' explicit insert_every_time against the step (InputError at the command).
+  void checkPulseIntervals() const;
 
   io::Deck deck_;
+  std::vector<std::pair<SourceLoc, double>> pulseIntervals_;  // rate insertions: where, insert_every_time
   RunOptions opts_;
   Scene sc_;
   RunGuards guards_;

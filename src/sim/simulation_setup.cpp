@@ -2,6 +2,7 @@
 // that enable a capability create its module (and only then does the scene have it).
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "core/content_hash.hpp"
@@ -38,6 +39,32 @@ InputError meshError(const cmd::MeshWall& c, const InputError& e) {
   return InputError(std::move(out));
 }
 
+// The bins store each triangle in every cell it crosses: a plane crosses at most sqrt(3)
+// cells per cell area of its own, its edges about one per cell length. Sized before they
+// are built, so a triangle far larger than the particles (a mesh in mm read as m) is an
+// error at the mesh line, in `check` too, instead of gigabytes and a bad_alloc.
+constexpr double kMaxMeshBinCells = 5e7;
+constexpr double kBytesPerBinCell = 32;
+
+void checkBinCells(const cmd::MeshWall& c, const TriangleMesh& mesh, double cell) {
+  double cells = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 &a = mesh.vertices[static_cast<std::size_t>(t[0])], &b = mesh.vertices[static_cast<std::size_t>(t[1])],
+               &d = mesh.vertices[static_cast<std::size_t>(t[2])];
+    const double area = 0.5 * (b - a).cross(d - a).norm();
+    const double perimeter = (b - a).norm() + (d - b).norm() + (a - d).norm();
+    cells += std::sqrt(3.0) * area / (cell * cell) + 3 * perimeter / cell + 1;
+  }
+  if (cells <= kMaxMeshBinCells) return;
+  std::ostringstream s;
+  s << "mesh " << c.name << ": its contact bins of cell size " << cell << " m (about a particle diameter) would need about "
+    << std::setprecision(3) << cells << " cells, " << cells * kBytesPerBinCell / 1e9 << " GB, more than the " << kMaxMeshBinCells
+    << " allowed";
+  throw InputError(c.loc, s.str(),
+                   "the mesh is far larger than the particles: check the STL's units and 'scale' (a mesh drawn in mm needs "
+                   "scale 0.001), or cut the mesh to the part the particles can reach");
+}
+
 // Every rank reads the whole file (the mesh is small beside the particles); the reader's
 // warnings are printed once, by the log's rank. Errors point at the deck line.
 std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vector<cmd::ParticleTemplate>& templates,
@@ -69,6 +96,7 @@ std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vec
   Vec3 lo = r.mesh.vertices[0], hi = lo;
   for (const Vec3& v : r.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const double cell = std::max(rmax > 0 ? 2 * rmax : sz.medianEdge, 1e-5 * (hi - lo).norm());
+  checkBinCells(c, r.mesh, cell);
   try {
     return std::make_shared<MeshWall>(c.name, c.materialIndex, c.temperature, std::move(r.mesh), cell);
   } catch (const InputError& e) {
@@ -425,6 +453,7 @@ void Simulation::insertByRate(const cmd::RateInsertion& c) {
   }
   cmd::RateInsertion cfg = c;
   if (cfg.startTime < 0) cfg.startTime = sc_.time;  // not given: from now on
+  if (c.everyTime > 0) pulseIntervals_.emplace_back(c.loc, c.everyTime);
   auto m = std::make_unique<RateInsertionModule>(cfg, region, std::move(templates), *dist, S.walls, S.domain->low,
                                                  S.domain->high, S.periodic, std::move(initialise));
   sc_.insertions.push_back(sc_.add(std::move(m)));

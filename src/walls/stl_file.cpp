@@ -352,6 +352,31 @@ StlReadResult parseStl(const std::string& bytes, const std::string& name,
   });
   if (saysSolid && looksText)
     return build(parseAscii(bytes, name), StlFormat::Ascii, name, transform);
+  // Text that says 'solid' and is not a binary STL of its size (checked above) is an ASCII
+  // STL with stray bytes: say where, rather than read its words as a facet count.
+  if (saysSolid) {
+    const auto bad = std::find_if(bytes.begin(), bytes.end(), [](char ch) {
+      const auto u = static_cast<unsigned char>(ch);
+      return u == 0x7f || (u < 0x20 && !std::isspace(u));
+    });
+    const auto nonText = std::count_if(bytes.begin(), bytes.end(), [](char ch) {
+      const auto u = static_cast<unsigned char>(ch);
+      return u == 0x7f || (u < 0x20 && !std::isspace(u));
+    });
+    if (static_cast<std::size_t>(nonText) * 100 < bytes.size()) {
+      int line = 1, col = 1;
+      for (auto it = bytes.begin(); it != bad; ++it) {
+        if (*it == '\n') ++line, col = 1;
+        else ++col;
+      }
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(*bad)));
+      fail(name, line, col,
+           "ASCII STL holds a byte " + std::string(hex) + " that is not text (" + std::to_string(nonText) +
+               " such byte(s) in the file)",
+           "the file was damaged or edited with a binary tool; remove the byte or export the file again");
+    }
+  }
 
   if (bytes.size() < kBinaryHeader)
     fail(name, 0, 0,

@@ -78,17 +78,18 @@ TEST(SignalPhases, AClosedStdoutEndsTheRunWithItsCheckpoint) {
   expectInterrupted(d / "o", r);
 }
 
-// A rate insertion whose interval is 1e-300 s owes 1e295 pulses at step 1: that step never
-// ends, so the deadline after SIGTERM does (exit 2, the message says no checkpoint).
-TEST(SignalPhases, TermDuringAStepThatNeverEndsIsHonoured) {
-  const fs::path d = tempDir("stuck");
-  std::string text = meltdem::testsupport::packedBedDeck(10, "simulate time_steps 10\n");
-  const auto at = text.find("insertion");
-  text.insert(text.find('\n', at) + 1,
-              "insertion mode rate_in_region id I region fill particle_distribution d particle_rate 100 insert_every_time 1e-300\n");
-  std::ofstream(d / "run.in") << text;
+// A deck whose includes fan out to 32^6 lines takes hours to read: SIGTERM during that
+// set-up ends it after the deadline (exit 2, the message says no checkpoint was written).
+TEST(SignalPhases, TermDuringALongSetUpIsHonoured) {
+  const fs::path d = tempDir("setup");
+  std::ofstream(d / "l6.in") << "# a leaf\n";
+  for (int level = 5; level >= 0; --level) {
+    std::ofstream f(d / ("l" + std::to_string(level) + ".in"));
+    for (int k = 0; k < 32; ++k) f << "include l" << level + 1 << ".in\n";
+  }
+  std::ofstream(d / "run.in") << "include l0.in\n" << meltdem::testsupport::packedBedDeck(10, "simulate time_steps 10\n");
   const Result r = bash("MELTDEM_SIGNAL_GRACE_S=1 " + meltdem::testsupport::meltdemBinary() + " run " + (d / "run.in").string() +
-                        " --quiet --out " + (d / "o").string() + " & P=$!; sleep 3; kill -TERM $P; wait $P; echo rc=$?");
+                        " --quiet --out " + (d / "o").string() + " & P=$!; sleep 2; kill -TERM $P; wait $P; echo rc=$?");
   EXPECT_NE(r.output.find("rc=2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no checkpoint was written"), std::string::npos) << r.output;
 }
