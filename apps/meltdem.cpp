@@ -241,6 +241,11 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 1;
   }
   try {
+    // Before anything is read or written: an empty --out would put the outputs in the
+    // current folder under no name the user gave.
+    if ((*run || *res) && out.empty())
+      throw meltdem::InputError(meltdem::SourceLoc{"--out", 0, 0}, "--out is empty",
+                                "give the output folder, or leave --out out to write into the current folder");
     if (*run) rc = runDeck(deck, out, vars, quiet);
     else if (*check) rc = checkDeck(deck, vars);
     else if (*ver) rc = version();

@@ -150,6 +150,10 @@ void parseMeshWall(ParseContext& c, const CommandLine& cl) {
   if (const Token* t = a.value("id"))
     if (auto n = a.nameOf(*t, "id")) {
       w.name = *n;
+      // The id names the dumps' mesh_ID.xdmf: a '/' would put it in another folder.
+      if (n->find_first_of("/\\") != std::string::npos || *n == "." || *n == "..")
+        c.error(a.at(*t), "mesh id " + shown(*n) + " holds a '/' or is a folder name",
+                "the id names the file mesh_ID.xdmf of the dumps: use letters, digits, '_' or '-'");
       defineId(c, a, c.walls, "mesh", w.name, *t);
     }
   if (const Token* t = a.value("file"))

@@ -17,6 +17,20 @@ constexpr std::int64_t kMaxKeep = 1'000'000;
 
 bool endsWithH5(const std::string& s) { return s.size() > 3 && s.compare(s.size() - 3, 3, ".h5") == 0; }
 
+// Relative output names are inside --out: a '..' that climbs out of it would write beside
+// (or over) another run's files. An absolute name is the user's explicit choice.
+bool staysInOut(ParseContext& c, Args& a, const Token& t, const std::string& name, std::string_view what) {
+  const std::filesystem::path p(name);
+  if (p.is_absolute()) return true;
+  for (const auto& part : p)
+    if (part == "..") {
+      c.error(a.at(t), std::string(what) + " " + shown(name) + " climbs out of the output folder (--out) with '..'",
+              "write a name inside --out (sub-folders are fine), or an absolute path if the file belongs elsewhere");
+      return false;
+    }
+  return true;
+}
+
 // A checkpoint file name: a name ending in .h5 (reported at `t` otherwise).
 std::optional<std::string> h5Name(ParseContext& c, Args& a, const Token& t, std::string_view what,
                                   std::string_view example) {
@@ -27,6 +41,7 @@ std::optional<std::string> h5Name(ParseContext& c, Args& a, const Token& t, std:
             "checkpoints are HDF5 files, e.g. '" + std::string(example) + "'");
     return std::nullopt;
   }
+  if (!staysInOut(c, a, t, *n, what)) return std::nullopt;
   return n;
 }
 
@@ -77,7 +92,7 @@ void parseRestart(ParseContext& c, const CommandLine& cl) {
       else if (!endsWithH5(*n))
         c.error(at, "restart 'file' " + shown(*n) + " must end in .h5",
                 "checkpoints are HDF5 files, e.g. 'restart_%s.h5'");
-      else
+      else if (staysInOut(c, a, *t, *n, "restart 'file'"))
         r.filePattern = *n;
     }
   if (auto k = a.integer("keep", 1, kMaxKeep)) r.keep = static_cast<int>(*k);
@@ -124,7 +139,10 @@ void parseOutputSettings(ParseContext& c, const CommandLine& cl) {
   cmd::OutputSettings o;
   o.loc = a.cmdLoc();
   a.require("folder");
-  if (auto n = a.name("folder")) o.folder = *n;
+  if (auto n = a.name("folder")) {
+    o.folder = *n;
+    if (const Token* t = a.value("folder")) staysInOut(c, a, *t, *n, "output_settings folder");
+  }
   if (auto y = a.yesNo("write_particles")) o.writeParticles = *y;
   if (const Token* t = a.value("particle_properties"))
     if (const auto* items = a.listOf(*t, "particle_properties")) {

@@ -71,6 +71,11 @@ void CheckpointCoordinator::writeRestart(const std::string& path) {
   sc_.log.info("step " + std::to_string(sc_.step) + ": checkpoint " + path + " (" + std::to_string(sc_.globalCount()) + " particles)");
 }
 
+void CheckpointCoordinator::writeNamedRestart(const std::string& path) {
+  writeRestart(path);
+  namedFiles_.insert(path);
+}
+
 void CheckpointCoordinator::loadRestart(const std::string& path, const SourceLoc& loc) {
   if (sc_.globalCount() > 0)
     throw InputError(loc, "read_restart after particles were created", "read_restart replaces insertion: remove the particle commands before it");
@@ -225,7 +230,8 @@ void CheckpointCoordinator::periodicOutputs() {
     writeRestart(path);
     restartFiles_.push_back(path);
     while (static_cast<int>(restartFiles_.size()) > set.restart->keep) {
-      if (sc_.rank == 0) std::remove(restartFiles_.front().c_str());
+      // A file a write_restart named is the user's, even when a periodic one had its name.
+      if (sc_.rank == 0 && !namedFiles_.count(restartFiles_.front())) std::remove(restartFiles_.front().c_str());
       restartFiles_.erase(restartFiles_.begin());
     }
   }

@@ -4,6 +4,7 @@
 // live contact histories, the run's own state (step, time, where in the deck it was, the
 // output schedules, the error measures) and each module's save(), so a resumed run
 // continues bit for bit on any rank count.
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ class CheckpointCoordinator {
   void attach(StepLoop& loop) { loop_ = &loop; }
 
   void writeRestart(const std::string& path);
+  // write_restart: the file is the deck's, never deleted by the periodic checkpoints' keep.
+  void writeNamedRestart(const std::string& path);
   // Replaces the (empty) particle set by the checkpoint's (collective; InputError at loc).
   void loadRestart(const std::string& path, const SourceLoc& loc);
   // Checkpoints and dumps that are due after the step just done.
@@ -61,6 +64,7 @@ class CheckpointCoordinator {
   std::string outDir_;
   StepLoop* loop_ = nullptr;
   std::vector<std::string> restartFiles_;
+  std::set<std::string> namedFiles_;  // written by write_restart
   std::vector<io::DumpRecord> dumps_;
   std::int64_t lastDumpStep_ = -1;
   bool dumping() const;

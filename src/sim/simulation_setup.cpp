@@ -215,7 +215,7 @@ void Simulation::apply(const cmd::Command& command) {
             if (!S.timestep) throw InputError(c.loc, "write_restart before simulation_timestep", "set the time step first");
             if (opts_.checkOnly) return;
             checkpoints_.commandIndex += 1;  // a resume continues after this command
-            checkpoints_.writeRestart(checkpoints_.outPath(c.file));
+            checkpoints_.writeNamedRestart(checkpoints_.outPath(c.file));
             checkpoints_.commandIndex -= 1;
           },
           [&](const cmd::Restart& c) {

@@ -1,0 +1,82 @@
+// Output integrity (issue 33, item 2, in part): no name from a deck or an id writes outside
+// --out, an empty --out is refused before anything is written, and the rotation of periodic
+// checkpoints never deletes a file a write_restart named.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "support/program.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using meltdem::testsupport::Result;
+
+fs::path tempDir(const std::string& name) { return meltdem::testsupport::scratchDir("meltdem_output_integrity", name); }
+
+Result program(const fs::path& cwd, const std::string& args) {
+  return meltdem::testsupport::shell("cd " + cwd.string() + " && timeout 60 " + meltdem::testsupport::meltdemBinary() + " " + args);
+}
+
+std::string deck(const std::string& tail) { return meltdem::testsupport::packedBedDeck(20, tail); }
+
+}  // namespace
+
+// `--out ""` wrote deck.resolved into the current folder before it was refused.
+TEST(OutputIntegrity, AnEmptyOutIsRefusedBeforeAnythingIsWritten) {
+  const fs::path d = tempDir("empty");
+  std::ofstream(d / "run.in") << deck("simulate time_steps 10\n");
+  const Result r = program(d, "run run.in --quiet --out ''");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("--out is empty"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "deck.resolved"));
+  EXPECT_FALSE(fs::exists(d / "meltdem.log"));
+}
+
+// Each of these wrote outside --out (into d/, beside the run's folder d/w/o).
+TEST(OutputIntegrity, NamesThatClimbOutOfOutAreRefusedAtTheDeckLine) {
+  const fs::path d = tempDir("climb");
+  fs::create_directories(d / "w");
+  std::ofstream(d / "w" / "floor.stl") << "solid f\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 0.02 0 0\n"
+                                          "   vertex 0 0.02 0\n  endloop\n endfacet\nendsolid f\n";
+  struct Case {
+    const char* name;
+    std::string tail, at, says;
+  };
+  const std::vector<Case> cases = {
+      {"write_restart", "write_restart ../x.h5\n", "run.in:12:15", "climbs out of the output folder"},
+      {"restart", "restart every_time 1e-4 file ../../cp_%s.h5 keep 2\n", "run.in:12:30", "climbs out of the output folder"},
+      {"dumps", "output_settings folder ../../d\n", "run.in:12:24", "climbs out of the output folder"},
+      {"mesh", "mesh id x/../../../escaped file floor.stl material m\n", "run.in:12:9", "holds a '/'"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(d / "w" / "run.in") << deck(c.tail + "simulate time_steps 10\n");
+    for (const char* how : {"check run.in", "run run.in --quiet --out o"}) {
+      const Result r = program(d / "w", how);
+      EXPECT_EQ(r.code, 1) << c.name << " " << how << "\n" << r.output;
+      EXPECT_NE(r.output.find(c.at), std::string::npos) << c.name << "\n" << r.output;
+      EXPECT_NE(r.output.find(c.says), std::string::npos) << c.name << "\n" << r.output;
+    }
+  }
+  std::vector<std::string> outside;
+  for (const auto& e : fs::recursive_directory_iterator(d))
+    if (e.path().string().rfind((d / "w").string(), 0) != 0) outside.push_back(e.path().string());
+  EXPECT_TRUE(outside.empty()) << outside.front();
+}
+
+// A write_restart named cp_20.h5, which the periodic checkpoints (keep 1) also wrote at
+// step 20: the rotation deleted it at step 30.
+TEST(OutputIntegrity, RotationKeepsTheFilesTheDeckNamed) {
+  const fs::path d = tempDir("keep");
+  std::ofstream(d / "run.in") << deck("restart every_time 1e-4 file cp_%s.h5 keep 1\nsimulate time_steps 20\n"
+                                      "write_restart cp_20.h5\nsimulate time_steps 30\n");
+  const Result r = program(d, "run run.in --quiet --out o");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "o" / "cp_20.h5"));
+  EXPECT_TRUE(fs::exists(d / "o" / "cp_50.h5"));
+  EXPECT_FALSE(fs::exists(d / "o" / "cp_40.h5"));
+}
