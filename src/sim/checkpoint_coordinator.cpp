@@ -7,6 +7,7 @@
 
 #include "core/errors.hpp"
 #include "core/format.hpp"
+#include "core/interrupt.hpp"
 #include "files/checkpoint.hpp"
 #include "files/h5_util.hpp"
 #include "files/mesh_xdmf.hpp"
@@ -24,6 +25,7 @@ std::string CheckpointCoordinator::outPath(const std::string& file) const {
 }
 
 void CheckpointCoordinator::writeRestart(const std::string& path) {
+  const UncutSection whole;  // a signal's deadline waits: no torn NAME.tmp
   // Live histories go to the store (the list stays valid: the run goes on).
   if (sc_.listValid)
     for (auto& m : sc_.modules) m->beforeListChange(sc_.store, sc_.list, sc_.history);
@@ -31,7 +33,7 @@ void CheckpointCoordinator::writeRestart(const std::string& path) {
   records.reserve(sc_.history.size());
   sc_.history.forEachSorted([&](std::int64_t id, const HistoryEntry& e) { records.push_back({id, e.partner, e.spring}); });
   io::CheckpointState st;
-  const bool inSimulate = loop_->inSimulate;
+  const bool inSimulate = loop_->inSimulate && !pastDeckEnd;
   st.ints["step"] = {sc_.step};
   st.ints["command_index"] = {static_cast<std::int64_t>(commandIndex)};
   st.ints["in_simulate"] = {inSimulate ? 1 : 0};
@@ -62,16 +64,16 @@ void CheckpointCoordinator::writeRestart(const std::string& path) {
   for (auto& m : sc_.modules) m->save(sc_.store, sc_.mpi, st);
   // Cut planes: a resume on the same rank count continues with the balanced decomposition.
   for (int a = 0; a < 3; ++a) st.reals["cuts_" + std::string(1, static_cast<char>('x' + a))] = sc_.comm->decomposition().cuts(a);
-  // The folder of the original deck relative to the checkpoint's own, so a resume can find
-  // files the deck names, and the file names no machine's absolute paths.
-  std::error_code ec;
-  const auto deckDir = std::filesystem::absolute(std::filesystem::path(deck_.path).parent_path(), ec);
-  const auto fileDir = std::filesystem::absolute(std::filesystem::path(path).parent_path(), ec);
-  std::filesystem::path rel = deckDir.lexically_relative(fileDir);
-  if (rel.empty()) rel = ".";
-  st.deck = "# deck_dir " + rel.generic_string() + "\n" + deck_.resolvedText;
+  // The deck's folder and the files it read, absolute: a resume from any folder finds the
+  // same files (and notices one edited since), and so does a resume of this file's resume.
+  st.deck = io::sourcesHeader(deck_.folder, deck_.files) + deck_.resolvedText;
   io::writeCheckpoint(sc_.mpi, path, sc_.store, records, st);
   sc_.log.info("step " + std::to_string(sc_.step) + ": checkpoint " + path + " (" + std::to_string(sc_.globalCount()) + " particles)");
+}
+
+void CheckpointCoordinator::writeNamedRestart(const std::string& path) {
+  writeRestart(path);
+  namedFiles_.insert(path);
 }
 
 void CheckpointCoordinator::loadRestart(const std::string& path, const SourceLoc& loc) {
@@ -81,8 +83,10 @@ void CheckpointCoordinator::loadRestart(const std::string& path, const SourceLoc
   const io::CheckpointState& st = r.state;
   validateLoaded(path, loc, st);
   // The file's slab goes to the ranks owning each particle (no wrap: bits stay as written).
+  // A particle past a fixed boundary stays: the uninterrupted run removes (and counts) it
+  // at its next rebuild, and until then it still touches its neighbours.
   sc_.store.clearGhosts();
-  sc_.comm->migrate(sc_.store, nullptr, false);
+  sc_.comm->migrate(sc_.store, nullptr, false, {}, false);
   // Each record goes to the rank that now owns its particle (through a directory rank by
   // id), so no rank holds more than its share of the file's contacts. The history store is
   // keyed by (id, partner): the order records arrive in does not matter.
@@ -226,7 +230,8 @@ void CheckpointCoordinator::periodicOutputs() {
     writeRestart(path);
     restartFiles_.push_back(path);
     while (static_cast<int>(restartFiles_.size()) > set.restart->keep) {
-      if (sc_.rank == 0) std::remove(restartFiles_.front().c_str());
+      // A file a write_restart named is the user's, even when a periodic one had its name.
+      if (sc_.rank == 0 && !namedFiles_.count(restartFiles_.front())) std::remove(restartFiles_.front().c_str());
       restartFiles_.erase(restartFiles_.begin());
     }
   }
@@ -251,6 +256,7 @@ void CheckpointCoordinator::endOfRun() {
 }
 
 void CheckpointCoordinator::dumpNow() {
+  const UncutSection whole;
   checkOutputs();
   // writeDump creates the folder, and a failure there ends every rank with its name.
   const std::string dir = outPath(sc_.settings.output->folder);

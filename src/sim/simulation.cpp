@@ -95,8 +95,16 @@ void Simulation::run() {
       throw InputError(SourceLoc{"--until-time", 0, 0}, b, "give a later time, or resume an earlier checkpoint");
     }
     if (opts_.resumeSteps) loop_.stopAtStep = sc_.step + *opts_.resumeSteps;
-    if (opts_.resumeUntilTime)
-      loop_.stopAtStep = sc_.step + std::max<std::int64_t>(0, std::llround((*opts_.resumeUntilTime - sc_.time) / sc_.settings.timestep->dt));
+    if (opts_.resumeUntilTime) {
+      const double steps = std::round((*opts_.resumeUntilTime - sc_.time) / sc_.settings.timestep->dt);
+      if (!(steps >= 1 && steps <= static_cast<double>(kMaxResumeSteps))) {
+        char b[320];
+        std::snprintf(b, sizeof b, "--until-time %.9g s is %.3g steps of %.4g s after the checkpoint's time %.9g s: a resume runs 1 to 1e12 steps",
+                      *opts_.resumeUntilTime, steps, sc_.settings.timestep->dt, sc_.time);
+        throw InputError(SourceLoc{"--until-time", 0, 0}, b, "give a time at least one step after the checkpoint's, within 1e12 steps");
+      }
+      loop_.stopAtStep = sc_.step + static_cast<std::int64_t>(steps);
+    }
   };
   try {
     runCommands(resumeAt.has_value(), resumeAt.value_or(0), resumeInSimulate, resumeLeft, load);
@@ -124,6 +132,7 @@ void Simulation::runCommands(bool resuming, std::size_t resumeAt, bool resumeInS
       resuming = false;
       load();
       if (resumeInSimulate) {
+        loop_.keepLostAtNextRebuild = true;
         loop_.prepareRun(std::get<cmd::Simulate>(c).loc);
         loop_.runSteps(resumeLeft, [&] {
           if (opts_.onStep) opts_.onStep(*this);
@@ -136,7 +145,13 @@ void Simulation::runCommands(bool resuming, std::size_t resumeAt, bool resumeInS
   }
   if (resuming) load();  // the checkpoint was taken after the last command
   // --steps / --until-time beyond the deck's end: keep going with the last settings.
-  if (loop_.stopAtStep && sc_.step < *loop_.stopAtStep) advance(*loop_.stopAtStep - sc_.step);
+  if (loop_.stopAtStep && sc_.step < *loop_.stopAtStep) {
+    // A checkpoint of these steps is past the deck's end: resumed, it is done unless its
+    // own resume asks for more.
+    checkpoints_.commandIndex = deck_.commands.size();
+    checkpoints_.pastDeckEnd = true;
+    advance(*loop_.stopAtStep - sc_.step);
+  }
 }
 
 void Simulation::writeSummary() {
@@ -175,8 +190,28 @@ void Simulation::writeSummary() {
                  "cannot write " + (std::filesystem::path(opts_.outDir) / "summary.json").string() + ": the disk is full or the folder is gone");
 }
 
+void Simulation::checkPulseIntervals() const {
+  // A pulse owes what earlier ones did not place, so every pulse due is taken in turn: the
+  // count per step is the work, refused before step 1 when no run could finish it.
+  constexpr double kMaxPulsesPerStep = 1000;
+  if (!sc_.settings.timestep) return;
+  const double dt = sc_.settings.timestep->dt;
+  for (const auto& [loc, every] : pulseIntervals_) {
+    if (dt / every <= kMaxPulsesPerStep) continue;
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "insert_every_time %.4g s owes %.3g pulses at every time step of %.4g s, more than the %.0f a step may take", every,
+                  dt / every, dt, kMaxPulsesPerStep);
+    char h[160];
+    std::snprintf(h, sizeof h, "give insert_every_time at least %.4g s (dt / %.0f); one pulse per step or fewer is usual", dt / kMaxPulsesPerStep,
+                  kMaxPulsesPerStep);
+    throw InputError(loc, b, h);
+  }
+}
+
 void Simulation::simulate(const cmd::Simulate& c) {
   ensureDomain(c.loc);
+  checkPulseIntervals();
   loop_.prepareRun(c.loc);
   std::int64_t n = 0;
   if (c.timeSteps) {

@@ -129,9 +129,10 @@ void StepLoop::rebuild(bool scheduled) {
     }
   }
   invalidateList();
-  const MigrateResult lost = sc_.comm->migrate(s, &sc_.history, scheduled, [&](int i) {
-    for (auto& m : sc_.modules) m->particleLeaving(s, i);
-  });
+  const MigrateResult lost = sc_.comm->migrate(
+      s, &sc_.history, scheduled, [&](int i) { for (auto& m : sc_.modules) m->particleLeaving(s, i); },
+      scheduled || !keepLostAtNextRebuild);
+  keepLostAtNextRebuild = false;
   // Lost particles are reported by id; NaN positions are failures, not losses.
   bool nanLost = false;
   std::string msg;
@@ -263,10 +264,14 @@ void StepLoop::balanceLoad() {
   sc_.log.info(b);
 }
 
-void StepLoop::runSteps(std::int64_t nSteps, const std::function<void()>& afterStep) {
+void StepLoop::runSteps(std::int64_t commandSteps, const std::function<void()>& afterStep) {
+  // A resume's --steps / --until-time stops the loop early, but the command keeps its own
+  // count: a checkpoint written on the way stores the steps the deck has left, so resuming
+  // it runs the deck to its end.
+  std::int64_t nSteps = commandSteps;
   if (stopAtStep) nSteps = std::max<std::int64_t>(0, std::min(nSteps, *stopAtStep - sc_.step));
   inSimulate = true;
-  stepsLeftInCommand = nSteps;
+  stepsLeftInCommand = commandSteps;
   lostThisRun_ = 0;
   lostReported_ = false;
   const WallTimer runTimer;
@@ -299,7 +304,7 @@ void StepLoop::runSteps(std::int64_t nSteps, const std::function<void()>& afterS
   bool adding = false;
   for (auto& m : sc_.modules) adding = adding || m->addsParticles();
   for (std::int64_t k = 0; k < nSteps; ++k) {
-    stepsLeftInCommand = nSteps - k - 1;
+    stepsLeftInCommand = commandSteps - k - 1;
     particleSteps += s.nOwned();
     const DriftResult drift = kickAndDrift(s, sc_.dt, s.col<Vec3>(sc_.fXRef), implicitDrag());
     // The overlap of the last force evaluation rides on this reduction (no extra collective);
@@ -310,6 +315,7 @@ void StepLoop::runSteps(std::int64_t nSteps, const std::function<void()>& afterS
                        sc_.contact->forces().stats().maxOverlapRatio, growth},
            global[5];
     MPI_Allreduce(local, global, 5, MPI_DOUBLE, MPI_MAX, sc_.mpi);
+    if (global[2] > 0) interruptTaken();  // this step ends with the checkpoint: no deadline
     guards_.checkOverlap(global[3], sc_.step);
     sc_.radiusGrowth += global[4];
     ++sc_.step;

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "core/content_hash.hpp"
 #include "core/errors.hpp"
 
 namespace meltdem {
@@ -351,6 +352,31 @@ StlReadResult parseStl(const std::string& bytes, const std::string& name,
   });
   if (saysSolid && looksText)
     return build(parseAscii(bytes, name), StlFormat::Ascii, name, transform);
+  // Text that says 'solid' and is not a binary STL of its size (checked above) is an ASCII
+  // STL with stray bytes: say where, rather than read its words as a facet count.
+  if (saysSolid) {
+    const auto bad = std::find_if(bytes.begin(), bytes.end(), [](char ch) {
+      const auto u = static_cast<unsigned char>(ch);
+      return u == 0x7f || (u < 0x20 && !std::isspace(u));
+    });
+    const auto nonText = std::count_if(bytes.begin(), bytes.end(), [](char ch) {
+      const auto u = static_cast<unsigned char>(ch);
+      return u == 0x7f || (u < 0x20 && !std::isspace(u));
+    });
+    if (static_cast<std::size_t>(nonText) * 100 < bytes.size()) {
+      int line = 1, col = 1;
+      for (auto it = bytes.begin(); it != bad; ++it) {
+        if (*it == '\n') ++line, col = 1;
+        else ++col;
+      }
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned>(static_cast<unsigned char>(*bad)));
+      fail(name, line, col,
+           "ASCII STL holds a byte " + std::string(hex) + " that is not text (" + std::to_string(nonText) +
+               " such byte(s) in the file)",
+           "the file was damaged or edited with a binary tool; remove the byte or export the file again");
+    }
+  }
 
   if (bytes.size() < kBinaryHeader)
     fail(name, 0, 0,
@@ -381,13 +407,18 @@ StlReadResult readStl(const std::string& path, const StlTransform& transform) {
          "check the path; a relative path is taken from the working directory");
   if (std::filesystem::is_directory(status))
     fail(path, 0, 0, "STL path is a directory, not a file", "name the .stl file itself");
+  // A pipe nobody writes to would block the read for ever, and each rank would get other bytes.
+  if (!std::filesystem::is_regular_file(status))
+    fail(path, 0, 0, "STL path is not a regular file (a pipe or a device)", "copy the mesh into a .stl file and name that");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     fail(path, 0, 0, std::string("cannot open the STL file: ") + std::strerror(errno),
          "check the file's read permission");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) fail(path, 0, 0, "error while reading the STL file", "check the file and the disk");
-  return parseStl(bytes, path, transform);
+  StlReadResult r = parseStl(bytes, path, transform);
+  r.contentHash = meltdem::contentHash(bytes);
+  return r;
 }
 
 namespace {
