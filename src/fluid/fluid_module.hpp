@@ -61,6 +61,9 @@ class FluidModule final : public Module, public thermal::Surroundings {
   double temperatureAt(int i) const override;
   double wettedFraction(const ParticleStore& s, int i) const override;
   double dryFraction(const ParticleStore& s, int i) const override;
+  double liquidAt(int i) const override {
+    return cells_ ? cells_->liquid[static_cast<std::size_t>(cellOf_[static_cast<std::size_t>(i)])] : 0.0;
+  }
   void bookConvection(int i, double joules) override;
   void liquidIn(int i, double kg) override {
     if (cells_) deltas_.addMass(cellOf_[static_cast<std::size_t>(i)], kg);

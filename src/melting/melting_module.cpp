@@ -113,9 +113,9 @@ double MeltingModule::meltingSurface(const ParticleStore& s, int i, const therma
   // A cold particle in its hotter melt: the liquid freezes on it, so its surface is at Tm
   // from the start and the same front balance decides growth or melting. Only a particle
   // wholly below the liquid's level: the surface of one above it, or partly out, touches
-  // gas and is not held at Tm (the 1-D shell grid has one surface temperature).
-  if (cfg_.enableLiquidSolidification && surroundings_ && Tf > Tm && melts(s, i) && !belowMinimum(s.radius()[i]) &&
-      surroundings_->wettedFraction(s, i) >= 1.0)
+  // gas and is not held at Tm (the 1-D shell grid has one surface temperature). Only where
+  // the cell holds liquid: with none to freeze the surface heats as without solidification.
+  if (Tf > Tm && melts(s, i) && !belowMinimum(s.radius()[i]) && freezesAt(s, i) && surroundings_->wettedFraction(s, i) >= 1.0)
     return Tm;
   return std::numeric_limits<double>::quiet_NaN();
 }

@@ -50,6 +50,9 @@ class MeltingModule final : public Module, public thermal::PhaseChange {
   int selectRemovals(const ParticleStore& s) override;
   bool exemptFromPlausibility(const ParticleStore& s, int i) const override { return melts(s, i) && belowMinimum(s.radius()[i]); }
   bool solidifies() const override { return cfg_.enableLiquidSolidification; }
+  bool freezesAt(const ParticleStore&, int i) const override {
+    return cfg_.enableLiquidSolidification && surroundings_ && surroundings_->liquidAt(i) > 0;
+  }
   double solidificationDemand(const ParticleStore& s, int i, double convectionJ, double Tf) const override;
   double grow(ParticleStore& s, int i, double kg, double Tf) override;
   void settleFreezing(ParticleStore& s) override;

@@ -50,6 +50,10 @@ class PhaseChange {
   // (frontMelt with latent < 0 asks for -latent / L kg); after the liquid's grants,
   // settleFreezing gives back the latent heat of what was not granted.
   virtual bool solidifies() const = 0;
+  // Whether liquid can freeze on particle i in this step: solidification is on and its cell
+  // holds liquid. Only then is a front below its heat balance held at Tmelt; elsewhere a
+  // cold surface heats as it would without solidification.
+  virtual bool freezesAt(const ParticleStore& s, int i) const = 0;
   virtual void settleFreezing(ParticleStore& s) = 0;
   virtual double solidificationDemand(const ParticleStore& s, int i, double convectionJ, double Tf) const = 0;
   virtual double grow(ParticleStore& s, int i, double kg, double Tf) = 0;  // returns the energy gained (J)
@@ -67,6 +71,9 @@ class Surroundings {
   // The fraction of particle i's surface in the liquid (1 without a liquid level): the
   // convective h A is scaled by it, so a particle above the level exchanges nothing.
   virtual double wettedFraction(const ParticleStore& s, int i) const = 0;
+  // kg of liquid in particle i's cell at the start of the step (after beginStep): all that
+  // can freeze on the particles of that cell in this step.
+  virtual double liquidAt(int i) const = 0;
   // The fraction of particle i's surface above a liquid's free surface: only that part
   // radiates (the liquid is opaque). 1 without a liquid level (the fluid is then taken as
   // transparent, a gas).

@@ -393,7 +393,7 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
           // surface falls below Tm: the step is redone as a heating step.
           std::copy_n(cells, a, backup);
           latent = h * (q + hA * (Tf - Tm)) - shellStepMelting(p, cells, a, Tm, h, work_.data());
-          front = latent >= 0 || phase_->solidifies();
+          front = latent >= 0 || phase_->freezesAt(s, i);
           if (front) conv = h * hA * (Tf - Tm);
           else std::copy_n(backup, a, cells);
         }

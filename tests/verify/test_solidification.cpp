@@ -192,3 +192,72 @@ TEST(Solidification, MinimumVolumeAboveAnInsertedParticleIsRefused) {
                                   "simulate time_steps 1\n"),
                              {"test.in:5:1", "below the deletion threshold"});
 }
+
+namespace {
+// A tin bed of 2 x 2 x 2 fixed spheres on a plate at 480 K, in gas at 600 K (above Tmelt
+// 505 K) and no liquid anywhere (initial_liquid_mass 0). `flag` is appended to
+// enable_particle_melting.
+std::string dryBed(const std::string& model, const std::string& flag) {
+  std::string d =
+      "simulation_domain low (-0.02,-0.02,0) high (0.02,0.02,0.04)\n"
+      "materials {tin}\n"
+      "material_properties tin density 7300 youngsModulus 5e7 poissonsRatio 0.3 coefficientRestitution 0.5 "
+      "coefficientFriction 0.5 thermalConductivity 67 thermalCapacity 230 latentHeat 59e3 Tmelt 505\n"
+      "primitive_wall id plate material tin type plane normal_axis z offset 0 temperature 480\n"
+      "enable_heat_transfer initial_particle_temperature 300 id heat " +
+      model +
+      "\n"
+      "enable_particle_melting minimum_radius 1e-4" +
+      flag +
+      "\n"
+      "enable_cfd_coupling model builtin fluid_temperature 600 heat_transfer_coefficient 200 initial_liquid_mass 0 "
+      "cell_size 0.01\n"
+      "particle_template id s material tin radius 0.005\n";
+  for (int k = 0; k < 8; ++k) {
+    char buf[160];
+    // Overlapping by 1 % of a radius, the bottom layer on the plate: contacts conduct.
+    std::snprintf(buf, sizeof buf, "create_particle template s position (%g,%g,%g) fixed yes\n", (k & 1 ? 1 : -1) * 0.00495,
+                  (k & 2 ? 1 : -1) * 0.00495, (k & 4 ? 0.01485 : 0.00495));
+    d += buf;
+  }
+  return d + "simulation_timestep 1e-4\nsimulate time 0.2\n";
+}
+}  // namespace
+
+// Solidification needs liquid: a deck with enable_liquid_solidification and no liquid in
+// any cell runs the same bits as without it (issue 32 item 3). Compared bit for bit:
+// every temperature (shells too), mass, radius and the heat books. Before the fix the flag
+// held every cold shell surface in the hot gas at Tmelt from step 1.
+TEST(Solidification, NoLiquidToFreezeGivesTheSameBitsAsWithoutTheFlag) {
+  for (const std::string model : {"internal_temperature_model shell number_of_shells 5", "internal_temperature_model uniform"}) {
+    const WallTimer t;
+    auto off = testsupport::runDeck(dryBed(model, ""));
+    auto on = testsupport::runDeck(dryBed(model, " enable_liquid_solidification yes"));
+    const ParticleStore& a = off->particles();
+    const ParticleStore& b = on->particles();
+    ASSERT_EQ(a.nOwned(), b.nOwned());
+    std::vector<std::string> fields{"temperature"};
+    if (model.find("shell") != std::string::npos) fields.push_back("shell_temperature");
+    int differ = 0;
+    for (const std::string& f : fields) {
+      const FieldId fa = a.registry().find(f), fb = b.registry().find(f);
+      const int w = a.registry().info(fa).width;
+      for (int k = 0; k < a.nOwned() * w; ++k) differ += a.col<double>(fa)[k] != b.col<double>(fb)[k];
+    }
+    for (int i = 0; i < a.nOwned(); ++i) differ += (a.mass()[i] != b.mass()[i]) + (a.radius()[i] != b.radius()[i]);
+    const HeatBooks ha = off->heatBooks(), hb = on->heatBooks();
+    std::printf("%s: %d values differ; mean T %.17g vs %.17g K, max T %.6f K (Tmelt 505), wall heat %.17g vs %.17g J, "
+                "molten %.3e kg, solidified %.3e kg, wall %.2f s\n",
+                model.c_str(), differ, ha.meanT, hb.meanT, hb.maxT, ha.wallHeat, hb.wallHeat, hb.moltenMass, hb.solidifiedMass,
+                t.seconds());
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(ha.meanT, hb.meanT);
+    EXPECT_EQ(ha.wallHeat, hb.wallHeat);
+    EXPECT_EQ(ha.convected, hb.convected);
+    EXPECT_EQ(ha.thermalEnergy, hb.thermalEnergy);
+    EXPECT_EQ(hb.solidifiedMass, 0.0);
+    // The deck stays dry: nothing melted, so no cell ever held liquid to freeze.
+    EXPECT_EQ(hb.moltenMass, 0.0);
+    EXPECT_GT(hb.wallHeat, 0.0) << "the plate should heat the bed";
+  }
+}
