@@ -96,19 +96,44 @@ std::vector<Sphere> RateInsertionModule::gatherNear(const ParticleStore& s, MPI_
   return out;
 }
 
+std::int64_t RateInsertionModule::scheduledPulses(double tol) const {
+  if (!cfg_.endTime || every_ <= 0) return -1;
+  // Pulse k belongs to the schedule when it starts half a step before end_time; the estimate
+  // is corrected by the same comparison the pulses use.
+  auto inSchedule = [&](std::int64_t k) { return pulseTime(k) < *cfg_.endTime - tol; };
+  std::int64_t n = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil((*cfg_.endTime - tol - cfg_.startTime) / every_)));
+  while (inSchedule(n)) ++n;
+  while (n > 0 && !inSchedule(n - 1)) --n;
+  return n;
+}
+
+double RateInsertionModule::delivered() const { return cfg_.massRate ? insertedMass_ : static_cast<double>(inserted_); }
+
+double RateInsertionModule::scheduledAmount(std::int64_t pulses) const { return cfg_.rate * every_ * static_cast<double>(pulses); }
+
+bool RateInsertionModule::stillOwes(double owed, bool final) const {
+  if (pending_ < 0) return owed > 0;
+  const double amount = cfg_.massRate ? templateMass(req_.templates[static_cast<std::size_t>(pending_)]) : 1.0;
+  return placesPiece(amount, owed, final);
+}
+
 void RateInsertionModule::additions(StepContext& ctx, std::vector<NewParticle>& out) {
-  // Every input of the decision is global (time, pulse count), so all ranks take it together.
+  // Every input of the decision is global (time, pulse count, totals), so all ranks take it together.
   const double tol = 0.5 * ctx.dt;
-  auto due = [&](std::int64_t k) {
-    const double t = pulseTime(k);
-    return ctx.time >= t - tol && (!cfg_.endTime || t < *cfg_.endTime - tol);
-  };
+  const std::int64_t n = scheduledPulses(tol);
+  auto due = [&](std::int64_t k) { return ctx.time >= pulseTime(k) - tol; };
+  auto inSchedule = [&](std::int64_t k) { return n < 0 || k < n; };
   if (disabled_ || every_ <= 0 || !due(pulses_)) return;
+  const bool late = !inSchedule(pulses_);
+  // After end_time a pulse runs, on the same grid of times, only while a piece the region had
+  // no room for is still owed.
+  if (late && !stillOwes(scheduledAmount(n) - delivered(), true)) return;
   const WallTimer timer;
-  while (due(pulses_ + 1)) ++pulses_;  // an interval shorter than a step: the pulses of this step at once
+  // An interval shorter than a step: the pulses of this step at once.
+  while (due(pulses_ + 1) && inSchedule(pulses_ + 1) == !late) ++pulses_;
   ++pulses_;
-  const double target = cfg_.rate * every_ * static_cast<double>(pulses_);
-  req_.owed = target - (cfg_.massRate ? insertedMass_ : static_cast<double>(inserted_));
+  req_.final = !inSchedule(pulses_);
+  req_.owed = scheduledAmount(late ? n : pulses_) - delivered();
   req_.pendingTemplate = pending_;
 
   double rNew = 0, rLocal = 0, rAll = 0;
@@ -130,15 +155,38 @@ void RateInsertionModule::additions(StepContext& ctx, std::vector<NewParticle>& 
     insertedMass_ += templateMass(t);
   }
   wallSeconds_ += timer.seconds();
-  if (pulse.full && !reportedFull_) {
+  const char* unit = cfg_.massRate ? " kg" : " particle(s)";
+  if (pulse.full && req_.final && !reportedLate_) {
+    reportedLate_ = true;
+    std::ostringstream s;
+    s << "step " << ctx.step << ": insertion " << cfg_.id << " reached end_time " << fmtG(*cfg_.endTime) << " owing "
+      << fmtG(scheduledAmount(n) - delivered()) << unit << " of " << fmtG(scheduledAmount(n)) << ": region '" << cfg_.region
+      << "' is full; it places the rest every insert_every_time as the region frees up (said once; the summary's insertions "
+         "say what is still owed at the end)";
+    ctx.log.warn(s.str());
+  } else if (pulse.full && !reportedFull_) {
     reportedFull_ = true;
     std::ostringstream s;
     s << "step " << ctx.step << ": insertion " << cfg_.id << " found region '" << cfg_.region << "' full: placed "
-      << pulse.particles.size() << " particle(s) of " << fmtG(req_.owed) << (cfg_.massRate ? " kg" : " particle(s)")
+      << pulse.particles.size() << " particle(s) of " << fmtG(req_.owed) << unit
       << " owed; the rest is carried to the next insertions (said once; raise insertion_attempts, enlarge the region or "
          "lower the rate)";
     ctx.log.warn(s.str());
   }
+}
+
+RateInsertionModule::Account RateInsertionModule::account(double dt) const {
+  Account a;
+  a.massRate = cfg_.massRate;
+  const std::int64_t n = scheduledPulses(0.5 * dt);
+  a.scheduled = scheduledAmount(n < 0 ? pulses_ : std::min(pulses_, n));
+  a.delivered = delivered();
+  a.count = inserted_;
+  // A rest under half the next piece is the schedule rounded to whole pieces, not a shortfall.
+  // Within the schedule a piece waits for the pulse that owes all of it.
+  const bool final = n >= 0 && pulses_ >= n;
+  a.shortfall = disabled_ || !stillOwes(a.scheduled - a.delivered, final) ? 0.0 : a.scheduled - a.delivered;
+  return a;
 }
 
 std::vector<std::string> RateInsertionModule::columns() const {

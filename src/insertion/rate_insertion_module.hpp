@@ -2,7 +2,10 @@
 // Rate insertion (insertion mode rate_in_region | stream): a module that charges particles
 // into the running scene, a pulse every insert_every_time from start_time until end_time or
 // disable_command. Each pulse owes rate * insert_every_time (kg or particles) plus what
-// earlier pulses could not place; what does not fit stays owed (said once in the log). All
+// earlier pulses could not place; what does not fit stays owed (said once in the log). The
+// last pulse before end_time rounds to the nearest whole piece; what a full region still owes
+// then is placed by further pulses on the same grid of times once the region frees up, and
+// account() reports what is still owed (the summary's insertions). All
 // ranks gather the particles near the insertion box and run the same pulse (rate_pulse.hpp)
 // with the same generator, so the new particles are the same bits on any rank count; the
 // step loop gives them ids and keeps each on its owner. Its state (pulse count, totals, the
@@ -49,8 +52,25 @@ class RateInsertionModule final : public Module {
   double insertedMass() const { return insertedMass_; }
   double wallSeconds() const { return wallSeconds_; }  // spent in pulses on this rank (not checkpointed)
 
+  // The charge so far, in kg (or particles with particle_rate): what the pulses that ran owe
+  // by the schedule, what they placed, and what is still owed beyond the rounding to whole
+  // pieces (a region that stayed full). `dt`: the run's step (the schedule's tolerance).
+  struct Account {
+    bool massRate = true;
+    double scheduled = 0, delivered = 0, shortfall = 0;
+    std::int64_t count = 0;
+  };
+  Account account(double dt) const;
+
  private:
   double pulseTime(std::int64_t k) const { return cfg_.startTime + static_cast<double>(k) * every_; }
+  // Pulses in the schedule (start_time <= t < end_time); -1 without end_time.
+  std::int64_t scheduledPulses(double tol) const;
+  double scheduledAmount(std::int64_t pulses) const;
+  double delivered() const;
+  // Whether `owed` is more than the rounding to the next piece (the one drawn) allows: a
+  // whole piece within the schedule, half of one on its final pulse and after it.
+  bool stillOwes(double owed, bool final) const;
   std::vector<Sphere> gatherNear(const ParticleStore& s, MPI_Comm comm, const Vec3& lo, const Vec3& hi) const;
 
   cmd::RateInsertion cfg_;
@@ -68,6 +88,7 @@ class RateInsertionModule final : public Module {
   double insertedMass_ = 0;
   int pending_ = -1;
   bool disabled_ = false, reportedFull_ = false;
+  bool reportedLate_ = false;  // not checkpointed: a resumed run may say it once more
 };
 
 }  // namespace meltdem

@@ -9,6 +9,10 @@ namespace meltdem {
 
 double templateMass(const InsertTemplate& t) { return t.density * 4.0 / 3.0 * M_PI * t.radius * t.radius * t.radius; }
 
+bool placesPiece(double amount, double remaining, bool final) {
+  return final ? amount <= 2 * remaining + 1e-9 * amount : amount <= remaining + 1e-9 * amount;
+}
+
 void pulseBounds(const PulseRequest& req, const Vec3& domainLo, const Vec3& domainHi, Vec3& lo, Vec3& hi) {
   req.region.bounds(domainLo, domainHi, lo, hi);
   if (req.slab) {
@@ -58,9 +62,7 @@ PulseOutcome placePulse(const PulseRequest& req, Rng& rng, const std::vector<Sph
     if (out.pendingTemplate < 0) out.pendingTemplate = draw();
     const InsertTemplate& t = req.templates[static_cast<std::size_t>(out.pendingTemplate)];
     const double amount = req.massRate ? templateMass(t) : 1.0;
-    // The relative slack absorbs the round-off of rate * time, so a rate that asks for a
-    // whole number of particles gets every one of them.
-    if (amount > (req.owed - out.placed) + 1e-9 * amount) break;
+    if (!placesPiece(amount, req.owed - out.placed, req.final)) break;
     const double r = t.radius;
     const double inset = req.allIn ? r : 0.0;
     bool placed = false;

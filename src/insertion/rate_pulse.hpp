@@ -32,6 +32,10 @@ struct PulseRequest {
   bool massBased = true;   // the distribution's fractions are by mass
   bool massRate = true;    // `owed` is kg (else a number of particles)
   double owed = 0;
+  // The last pulse of the schedule (or one placing what it still owes after end_time): it
+  // rounds to the nearest piece, placing one more when that overshoots the schedule by less
+  // than stopping would fall short of it, so the charge ends within half a piece.
+  bool final = false;
   int pendingTemplate = -1;  // the template drawn for the next particle (-1: none yet)
   std::int64_t attempts = 1000;
   bool checkOverlap = true;
@@ -48,6 +52,12 @@ struct PulseOutcome {
 };
 
 double templateMass(const InsertTemplate& t);
+
+// Whether a pulse places a piece of `amount` (kg, or 1 particle) when `remaining` is still
+// owed: a whole piece must fit, or, on the final pulse, more than half of one. The relative
+// slack absorbs the round-off of rate * time, so a rate that asks for a whole number of
+// particles gets every one of them.
+bool placesPiece(double amount, double remaining, bool final);
 
 // The walls are taken where they are at `time` (the pulse's step).
 PulseOutcome placePulse(const PulseRequest& req, Rng& rng, const std::vector<Sphere>& existing, const WallList& walls,

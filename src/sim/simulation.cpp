@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 #include "files/checkpoint.hpp"
 #include "parallel/fail_everywhere.hpp"
 #include "parallel/load_balance.hpp"
@@ -164,6 +165,17 @@ void Simulation::writeSummary() {
   }
   summary_.particleStepsPerSecond = runWall > 0 ? particleSteps / runWall : 0;
   summary_.checksum = stateChecksum(sc_.mpi, sc_.store);
+  summary_.insertions.clear();
+  for (const RateInsertionModule* m : sc_.insertions) {
+    const RateInsertionModule::Account a = m->account(sc_.dt);
+    summary_.insertions.push_back({m->id(), a.massRate, a.scheduled, a.delivered, a.shortfall, a.count});
+    const char* unit = a.massRate ? " kg" : " particle(s)";
+    if (a.shortfall > 0)
+      sc_.log.warn("insertion " + m->id() + " placed " + fmtG(a.delivered) + unit + " of the " + fmtG(a.scheduled) + unit +
+                   " its schedule owes: " + fmtG(a.shortfall) + unit +
+                   " found no room in its region (summary.json: insertions); enlarge the region, raise insertion_attempts or "
+                   "run longer so that the region frees up");
+  }
   bool failed = false;
   if (opts_.writeFiles && sc_.rank == 0) {
     std::ofstream js(std::filesystem::path(opts_.outDir) / "summary.json");

@@ -36,6 +36,15 @@ std::string Summary::toJson() const {
   s += "  \"max_dt_hertz_fraction\": " + num(maxDtHertzFraction) + ",\n";
   s += "  \"max_dt_thermal_fraction\": " + num(maxDtThermalFraction) + ",\n";
   s += "  \"checksum\": \"" + checksum + "\",\n";
+  s += "  \"insertions\": [";
+  for (std::size_t i = 0; i < insertions.size(); ++i) {
+    const InsertionRecord& r = insertions[i];
+    s += i ? ", " : "";
+    s += "{\"id\": \"" + r.id + "\", \"unit\": \"" + (r.massRate ? "kg" : "particles") + "\", \"scheduled\": " + num(r.scheduled) +
+         ", \"delivered\": " + num(r.delivered) + ", \"shortfall\": " + num(r.shortfall) +
+         ", \"particles\": " + std::to_string(r.particles) + "}";
+  }
+  s += "],\n";
   s += "  \"runs\": [";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     s += i ? ", " : "";

@@ -18,6 +18,15 @@ struct RunRecord {
   double contactsPerParticle = 0;  // particle-particle contacts per particle at the run's end
 };
 
+// A rate insertion's charge (kg, or particles with particle_rate): what its pulses owed by
+// the schedule, what they placed, what a region that stayed full still owes.
+struct InsertionRecord {
+  std::string id;
+  bool massRate = true;
+  double scheduled = 0, delivered = 0, shortfall = 0;
+  std::int64_t particles = 0;
+};
+
 struct Summary {
   std::int64_t step = 0;
   double time = 0;
@@ -33,6 +42,7 @@ struct Summary {
   double maxEnergyError = 0, maxMassError = 0, maxMechEnergyDrift = 0, maxMomentumDrift = 0;
   double maxDtRayleighFraction = 0, maxDtHertzFraction = 0, maxDtThermalFraction = 0;
   std::vector<RunRecord> runs;
+  std::vector<InsertionRecord> insertions;
   std::string toJson() const;
 };
 
