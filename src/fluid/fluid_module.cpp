@@ -8,6 +8,7 @@
 #include "core/format.hpp"
 #include "fluid/fluid_forces.hpp"
 #include "fluid/fluid_reduce.hpp"
+#include "fluid/liquid_level.hpp"
 
 namespace meltdem::fluid {
 
@@ -36,6 +37,8 @@ void FluidModule::prepareRun(StepContext& ctx) {
         cells_->liquid[static_cast<std::size_t>(k)] *= shareBelowLevel(cells_->grid, k, -gravity_ / g, *cfg_.liquidLevel);
     startLiquid_ = totalLiquid(*cells_);
     if (ctx.comm.rank() == 0) heat_.localBooks().reference += fluid::fluidHeat(*cells_);
+    // The particles already submerged lift the level from the first step on.
+    updateLevel(s, comm);
   }
   bookInitialLiquid(comm);
 }
@@ -88,9 +91,28 @@ void FluidModule::beginStep(const ParticleStore& s) {
   maxGrowth_ = 0;
 }
 
-void FluidModule::updateLevel() {
+double FluidModule::liquidOnlyLevel() const {
+  return *cfg_.liquidLevel + (totalLiquid(*cells_) - startLiquid_) / (cfg_.fluidDensity * *cfg_.levelCrossSection);
+}
+
+void FluidModule::updateLevel(const ParticleStore& s, MPI_Comm comm) {
   if (!cfg_.liquidLevel || !cfg_.levelCrossSection || !cells_) return;
-  level_ = *cfg_.liquidLevel + (totalLiquid(*cells_) - startLiquid_) / (cfg_.fluidDensity * *cfg_.levelCrossSection);
+  const double g = gravity_.norm();
+  if (!(g > 0)) {
+    level_ = liquidOnlyLevel();  // refused at prepareRun by the forces; the level needs gravity
+    return;
+  }
+  // The volume and section below the last level, summed exactly: the same bits on any rank count.
+  const Vec3 up = -gravity_ / g;
+  std::vector<Fixed> sums(2, 0);
+  for (int i = 0; i < s.nOwned(); ++i) {
+    const Submerged sub = submergedAt(s.radius()[i], s.x()[i].dot(up), *level_);
+    sums[0] += toFixed(sub.volume, kVolumeExponent);
+    sums[1] += toFixed(sub.section, kVolumeExponent);
+  }
+  allSum(comm, sums);
+  level_ = displacedLevel(liquidOnlyLevel(), *cfg_.levelCrossSection, *level_, toDouble(sums[0], kVolumeExponent),
+                          toDouble(sums[1], kVolumeExponent));
 }
 
 std::vector<std::string> FluidModule::columns() const {
@@ -131,7 +153,10 @@ void FluidModule::bookConvection(int i, double joules) {
 
 void FluidModule::endStep(ParticleStore& s, Comm& comm) {
   if (!cells_) return;
-  if (!phase_ && !cells_->evolving()) return;  // held fluid, no liquid: the cells never change
+  if (!phase_ && !cells_->evolving()) {
+    updateLevel(s, comm.mpi());  // held fluid, no liquid: the cells never change, the particles move
+    return;
+  }
   if (phase_ && phase_->solidifies()) {
     const int n = s.nOwned();
     demand_.assign(static_cast<std::size_t>(n), 0.0);
@@ -161,7 +186,7 @@ void FluidModule::endStep(ParticleStore& s, Comm& comm) {
   }
   allSum(comm.mpi(), deltas_);
   applyDeltas(*cells_, deltas_);
-  updateLevel();
+  updateLevel(s, comm.mpi());
   // The exchange with an evolving cell is explicit in the cell temperature: a capacity far
   // below the step's sum of h A dt overshoots. The cells are equal everywhere, so every
   // rank stops here together.
@@ -183,6 +208,8 @@ void FluidModule::save(const ParticleStore&, MPI_Comm, SavedState& st) const {
   st.fluid["temperature"] = cells_->temperature;
   st.fluid["solidified_mass"] = cells_->solidified;
   st.fluid["start_liquid_mass"] = {startLiquid_};
+  // The next step's Newton step starts from it: a resume continues bit for bit.
+  if (level_) st.fluid["liquid_level"] = {*level_};
 }
 
 void FluidModule::load(const SavedState& st, int, const SourceLoc& loc) {
@@ -226,7 +253,10 @@ void FluidModule::load(const SavedState& st, int, const SourceLoc& loc) {
   startLiquid_ = start != st.fluid.end() && start->second.size() == 1
                      ? start->second[0]
                      : cfg_.initialLiquidMass * static_cast<double>(cells_->grid.count());
-  updateLevel();
+  // Older checkpoints lack it: the liquid's own level, which the next steps lift by what is submerged.
+  const auto lv = st.fluid.find("liquid_level");
+  if (lv != st.fluid.end() && lv->second.size() == 1) level_ = lv->second[0];
+  else if (cfg_.liquidLevel && cfg_.levelCrossSection) level_ = liquidOnlyLevel();
   liquidBooked_ = true;  // the restored books hold the initial liquid already
 }
 

@@ -8,11 +8,11 @@
 //
 // The liquid level (liquid_level H, a height along -g): the wetted part of each surface,
 // h / 2r of the cap below the level, is all that exchanges heat with the liquid. With
-// liquid_cross_section A it rises as the cells gain liquid: level = H + (liquid in the cells
-// - liquid at the start) / (fluid_density A), melt in minus solidification out (remnants
-// deleted by minimum_radius are not liquid). It follows the cells, which are equal on every
-// rank and checkpointed, so it is too; it changes at endStep, so the step's forces and the
-// next step's heat see the new level.
+// liquid_cross_section A it rises as the cells gain liquid, H + (liquid in the cells - liquid
+// at the start) / (fluid_density A) (melt in minus solidification out), and by the volume of
+// the particles below it over A (liquid_level.hpp). It follows the cells and an exact sum
+// over the particles, equal on every rank, and is checkpointed; it changes at endStep, so
+// the step's forces and the next step's heat see the new level.
 //
 // Order within a step (collective where noted):
 //   beginStep  each owned particle's cell; zero the step's contributions
@@ -76,7 +76,10 @@ class FluidModule final : public Module, public thermal::Surroundings {
 
  private:
   void bookInitialLiquid(MPI_Comm comm);
-  void updateLevel();
+  // The liquid's level without the particles; then one Newton step of the level with what
+  // they submerge (liquid_level.hpp; collective).
+  double liquidOnlyLevel() const;
+  void updateLevel(const ParticleStore& s, MPI_Comm comm);
 
   // Refuses (InputError at enable_cfd_coupling) a grid beyond kMaxCells, before it exists,
   // and reports its size; warns when it dwarfs the particles.

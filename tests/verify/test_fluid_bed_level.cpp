@@ -13,11 +13,15 @@
 //     submerged sphere; backward Euler's error is at most dt k / (2e) of the amplitude, so
 //     with dt k = 1e-4 (2e-4 for the submerged one) the error stays below 5e-5 (1e-4) of
 //     Tf - T0; a sphere above the level keeps T0 exactly; the energy books close to 1e-12.
-//   Rising level: fixed ice spheres melting below the level raise it by the molten volume
-//     rho_s (V0 - V) / (rho_f A), V from the radii the test reads, to 1e-9 of the final rise
-//     (the radius is the cube root of the mass: round-off of a few ulps of the volume).
+//   Melting level: fixed ice spheres melting below the level leave it at H + (rho_s (V0 - V)
+//     / rho_f + V) / A (the melt plus the ice still submerged), V from the radii the test
+//     reads, to 1e-9 of the final fall (the radius is the cube root of the mass: round-off
+//     of a few ulps of the volume).
+//   Displaced level: a fixed sphere wholly below the level lifts it by V / A after one step;
+//     one cut by the level lifts it to the root of A (L - H) = V_cap(L), bisected here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -189,24 +193,65 @@ TEST(FluidLevel, LevelRisesByTheMoltenVolume) {
   char level[256];
   std::snprintf(level, sizeof level, "liquid_level %.17g liquid_cross_section %.17g", H0, A);
   const std::string deck = heatDeck(r0, spheres, "enable_particle_melting minimum_radius 1e-5\n", level, 1e-3, 3000);
-  double lastLevel = H0, worst = 0;
+  double lastLevel = H0 + 2 * V0 / A, worst = 0;
   bool monotone = true;
   auto sim = testsupport::runDeck(deck, [&](const Simulation& s) {
     const ParticleStore& p = s.particles();
     double V = 0;
     for (int i = 0; i < p.nOwned(); ++i) V += 4.0 / 3.0 * M_PI * std::pow(p.radius()[i], 3);
-    const double expected = H0 + rhoS * (2 * V0 - V) / (rhoF * A);
+    // The melt's volume plus the ice still submerged (both spheres stay below the level).
+    const double expected = H0 + (rhoS * (2 * V0 - V) / rhoF + V) / A;
     const double now = *s.fluid()->level();
     worst = std::max(worst, std::abs(now - expected));
-    monotone = monotone && now >= lastLevel;
+    monotone = monotone && now <= lastLevel;
     lastLevel = now;
   });
   const HeatBooks b = sim->heatBooks();
-  std::printf("rising level: %.10g m after %.4g kg molten (rise %.4g m), worst relative error of the rise %.2e, "
-              "mass error %.2e\n", lastLevel, b.moltenMass, lastLevel - H0, worst, b.massError());
-  EXPECT_GT(lastLevel - H0, 1e-4) << "the spheres should have melted noticeably";
-  worst /= lastLevel - H0;
+  std::printf("melting level: %.10g m after %.4g kg molten (fall %.4g m from H + 2 V0 / A), worst error %.2e m, "
+              "mass error %.2e\n", lastLevel, b.moltenMass, H0 + 2 * V0 / A - lastLevel, worst, b.massError());
+  // Held under, ice displaces more than its melt fills (917 < 1000 kg/m^3): the level falls.
+  const double fall = H0 + 2 * V0 / A - lastLevel;
+  EXPECT_GT(fall, 1e-6) << "the spheres should have melted noticeably";
+  worst /= fall;
   EXPECT_LT(worst, 1e-9);
   EXPECT_TRUE(monotone);
   EXPECT_LT(std::abs(b.massError()), 1e-12);
+}
+
+// A fixed sphere under the level lifts it by its volume over the section (exact after the
+// first step: no particle cuts the surface, so the Newton step is exact). One whose centre
+// starts at H is cut by the surface: the level converges on the root of
+// A (L - H) = pi h^2 (3r - h) / 3, h = L - z + r, bisected here to round-off. Tolerance
+// 1e-12 of the rise: a few ulps of the level (1e-2 m) against a rise of 3e-4 m.
+TEST(FluidLevel, SubmergedSphereLiftsTheLevelByItsVolume) {
+  const double r = 2e-3, A = 1e-4, H = 0.01;
+  const double V = 4.0 / 3.0 * M_PI * r * r * r;
+  char level[256];
+  std::snprintf(level, sizeof level, "liquid_level %.17g liquid_cross_section %.17g", H, A);
+  for (const double z : {-0.01, H}) {
+    char sphere[128];
+    std::snprintf(sphere, sizeof sphere, "create_particle template s position (0,0,%.17g) fixed yes\n", z);
+    double lo = H, hi = H + V / A;
+    for (int k = 0; k < 200; ++k) {
+      const double L = 0.5 * (lo + hi), h = std::clamp(L - z + r, 0.0, 2 * r);
+      (A * (L - H) < M_PI * h * h * (3 * r - h) / 3 ? lo : hi) = L;
+    }
+    const double expected = 0.5 * (lo + hi);
+    std::vector<double> levels;
+    auto sim = testsupport::runDeck(heatDeck(r, sphere, "", level, 1e-3, 20),
+                                    [&](const Simulation& s) { levels.push_back(*s.fluid()->level()); });
+    const double rise = expected - H;
+    const double errFirst = std::abs(levels.front() - expected) / rise, errLast = std::abs(levels.back() - expected) / rise;
+    std::printf("sphere at z = %g m: level %.15g m after step 1, %.15g m after 20, closed form %.15g m (rise %.4g m; "
+                "V / A = %.4g m), error %.1e / %.1e of the rise\n",
+                z, levels.front(), levels.back(), expected, rise, V / A, errFirst, errLast);
+    EXPECT_LT(errLast, 1e-12);
+    if (z < H - r) {
+      EXPECT_NEAR(rise, V / A, 1e-15);  // the closed form itself: the whole sphere
+      EXPECT_LT(errFirst, 1e-12);
+    } else {
+      EXPECT_LT(rise, 0.75 * V / A);  // partly out of the liquid
+      EXPECT_GT(rise, 0.5 * V / A);
+    }
+  }
 }
