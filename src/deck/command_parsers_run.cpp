@@ -67,9 +67,9 @@ void parseStatusStyle(ParseContext& c, const CommandLine& cl) {
       }
       const std::string id = name.substr(3, dot - 3), member = name.substr(dot + 1);
       if (c.insertions.find(id) >= 0) {
-        if (member != "inserted" && member != "inserted_mass") {
+        if (member != "inserted" && member != "inserted_mass" && member != "melted") {
           c.error(SourceLoc{a.at(it).file, a.at(it).line, a.at(it).col + static_cast<int>(dot) + 1},
-                  "unknown member " + shown(member) + " of insertion " + shown(id), "members are: inserted, inserted_mass");
+                  "unknown member " + shown(member) + " of insertion " + shown(id), "members are: inserted, inserted_mass, melted");
           continue;
         }
         s.columns.push_back(name);

@@ -175,6 +175,39 @@ void RateInsertionModule::additions(StepContext& ctx, std::vector<NewParticle>& 
   }
 }
 
+bool RateInsertionModule::chargeComplete(double dt) const {
+  if (disabled_) return true;
+  const std::int64_t n = scheduledPulses(0.5 * dt);
+  return n >= 0 && pulses_ >= n && !stillOwes(scheduledAmount(n) - delivered(), true);
+}
+
+void RateInsertionModule::idsAssigned(std::int64_t first, std::int64_t count) {
+  if (count <= 0) return;
+  const std::size_t k = idRanges_.size();
+  if (k >= 2 && idRanges_[k - 2] + idRanges_[k - 1] == first) idRanges_[k - 1] += count;
+  else idRanges_.insert(idRanges_.end(), {first, count});
+}
+
+bool RateInsertionModule::ownsId(std::int64_t id) const {
+  // The last range starting at or before id.
+  std::size_t lo = 0, hi = idRanges_.size() / 2;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (idRanges_[2 * mid] <= id) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo > 0 && id < idRanges_[2 * (lo - 1)] + idRanges_[2 * (lo - 1) + 1];
+}
+
+void RateInsertionModule::retiring(const ParticleStore& s, const std::vector<int>& owned, MPI_Comm comm, double time,
+                                   double dt) {
+  std::int64_t local = 0, global = 0;
+  for (int i : owned) local += ownsId(s.id()[i]) ? 1 : 0;
+  MPI_Allreduce(&local, &global, 1, MPI_INT64_T, MPI_SUM, comm);
+  melted_ += global;
+  if (global > 0 && melted_ == inserted_ && chargeComplete(dt)) meltOut_ = time;
+}
+
 RateInsertionModule::Account RateInsertionModule::account(double dt) const {
   Account a;
   a.massRate = cfg_.massRate;
@@ -190,12 +223,13 @@ RateInsertionModule::Account RateInsertionModule::account(double dt) const {
 }
 
 std::vector<std::string> RateInsertionModule::columns() const {
-  return {"id_" + cfg_.id + ".inserted", "id_" + cfg_.id + ".inserted_mass"};
+  return {"id_" + cfg_.id + ".inserted", "id_" + cfg_.id + ".inserted_mass", "id_" + cfg_.id + ".melted"};
 }
 
 void RateInsertionModule::sample(const ParticleStore&, MPI_Comm, ModuleSample& out) const {
   out.columns.emplace_back("id_" + cfg_.id + ".inserted", static_cast<double>(inserted_));
   out.columns.emplace_back("id_" + cfg_.id + ".inserted_mass", insertedMass_);
+  out.columns.emplace_back("id_" + cfg_.id + ".melted", static_cast<double>(melted_));
 }
 
 void RateInsertionModule::save(const ParticleStore&, MPI_Comm, SavedState& st) const {
@@ -207,6 +241,9 @@ void RateInsertionModule::save(const ParticleStore&, MPI_Comm, SavedState& st) c
   st.reals[k + "_mass"] = {insertedMass_};
   // A default start_time is the time of the command, which a resume's replay does not know.
   st.reals[k + "_start"] = {cfg_.startTime};
+  st.ints[k + "_ids"] = idRanges_;
+  st.ints[k + "_melted"] = {melted_};
+  st.reals[k + "_melt_out"] = {meltOut_};
 }
 
 void RateInsertionModule::load(const SavedState& st, int, const SourceLoc& loc) {
@@ -227,6 +264,11 @@ void RateInsertionModule::load(const SavedState& st, int, const SourceLoc& loc) 
                  static_cast<std::uint64_t>(v[8])});
   insertedMass_ = st.real(k + "_mass");
   cfg_.startTime = st.real(k + "_start", cfg_.startTime);
+  // Older checkpoints lack the melt-out state: their pieces count as not yet melted.
+  const auto ids = st.ints.find(k + "_ids");
+  idRanges_ = ids != st.ints.end() && ids->second.size() % 2 == 0 ? ids->second : std::vector<std::int64_t>{};
+  melted_ = st.integer(k + "_melted", 0);
+  meltOut_ = st.real(k + "_melt_out", -1);
 }
 
 }  // namespace meltdem

@@ -62,6 +62,16 @@ class RateInsertionModule final : public Module {
   };
   Account account(double dt) const;
 
+  // Melt-out. The step loop reports the ids its pieces received (consecutive, the same on
+  // every rank) and, on every rank together, the owned particles a module retires (melted
+  // away). meltOutTime(): the time its last piece melted, once the charge is complete (no
+  // pulse to come, nothing owed) and none of its pieces is left; -1 before. A piece lost
+  // through a fixed boundary never melts, so its insertion never melts out.
+  void idsAssigned(std::int64_t first, std::int64_t count);
+  void retiring(const ParticleStore& s, const std::vector<int>& owned, MPI_Comm comm, double time, double dt);
+  std::int64_t melted() const { return melted_; }
+  double meltOutTime() const { return meltOut_; }
+
  private:
   double pulseTime(std::int64_t k) const { return cfg_.startTime + static_cast<double>(k) * every_; }
   // Pulses in the schedule (start_time <= t < end_time); -1 without end_time.
@@ -71,6 +81,8 @@ class RateInsertionModule final : public Module {
   // Whether `owed` is more than the rounding to the next piece (the one drawn) allows: a
   // whole piece within the schedule, half of one on its final pulse and after it.
   bool stillOwes(double owed, bool final) const;
+  bool chargeComplete(double dt) const;
+  bool ownsId(std::int64_t id) const;
   std::vector<Sphere> gatherNear(const ParticleStore& s, MPI_Comm comm, const Vec3& lo, const Vec3& hi) const;
 
   cmd::RateInsertion cfg_;
@@ -89,6 +101,9 @@ class RateInsertionModule final : public Module {
   int pending_ = -1;
   bool disabled_ = false, reportedFull_ = false;
   bool reportedLate_ = false;  // not checkpointed: a resumed run may say it once more
+  std::vector<std::int64_t> idRanges_;  // (first id, count) per run of consecutive ids, increasing
+  std::int64_t melted_ = 0;
+  double meltOut_ = -1;
 };
 
 }  // namespace meltdem

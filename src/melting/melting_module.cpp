@@ -158,6 +158,21 @@ int MeltingModule::selectRemovals(const ParticleStore& s) {
   return static_cast<int>(doomed_.size());
 }
 
+void MeltingModule::endOfStep(StepContext& ctx) {
+  // One small reduction per step: whether this step's removals leave no particle that melts.
+  const ParticleStore& s = ctx.store;
+  std::int64_t local[2] = {static_cast<std::int64_t>(doomed_.size()), 0}, global[2] = {0, 0};
+  for (int i = 0; i < s.nOwned(); ++i) local[1] += melts(s, i) ? 1 : 0;
+  local[1] -= local[0];
+  MPI_Allreduce(local, global, 2, MPI_INT64_T, MPI_SUM, ctx.comm.mpi());
+  if (global[1] > 0) meltOut_ = -1;
+  else if (global[0] > 0) meltOut_ = ctx.time;
+}
+
+void MeltingModule::save(const ParticleStore&, MPI_Comm, SavedState& st) const { st.reals["melting_melt_out"] = {meltOut_}; }
+
+void MeltingModule::load(const SavedState& st, int, const SourceLoc&) { meltOut_ = st.real("melting_melt_out", -1); }
+
 double MeltingModule::solidificationDemand(const ParticleStore& s, int i, double convectionJ, double Tf) const {
   if (!melts(s, i) || belowMinimum(s.radius()[i])) return 0.0;  // no growth on a remnant being deleted
   if (heat_.shell()) {

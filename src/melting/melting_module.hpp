@@ -36,6 +36,12 @@ class MeltingModule final : public Module, public thermal::PhaseChange {
   std::vector<FieldId> forwardFields() const override { return {fRadius_, fMass_}; }
   bool retiresParticles() const override { return true; }
   void removals(std::vector<int>& owned) const override { owned.insert(owned.end(), doomed_.begin(), doomed_.end()); }
+  void endOfStep(StepContext& ctx) override;
+  void save(const ParticleStore& s, MPI_Comm comm, SavedState& st) const override;
+  void load(const SavedState& st, int rank, const SourceLoc& loc) override;
+  // The scene's melt-out: the time of the step whose removals left no particle that melts;
+  // -1 while one is left (a later charge resets it).
+  double meltOutTime() const { return meltOut_; }
 
   // thermal::PhaseChange.
   double gridRadius(const ParticleStore& s, int i) const override;
@@ -75,6 +81,7 @@ class MeltingModule final : public Module, public thermal::PhaseChange {
   int firstMelting_ = -1;          // the material of the liquid the deck starts with
   FieldId fR0_ = -1, fRg_ = -1, fRadius_ = -1, fMass_ = -1;
   std::vector<int> doomed_;
+  double meltOut_ = -1;  // checkpointed
   // Shell model with solidification, over one step: kg the front asked to freeze, kg granted.
   std::vector<double> freezeDemand_, freezeGranted_;
 };

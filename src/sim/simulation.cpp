@@ -165,10 +165,11 @@ void Simulation::writeSummary() {
   }
   summary_.particleStepsPerSecond = runWall > 0 ? particleSteps / runWall : 0;
   summary_.checksum = stateChecksum(sc_.mpi, sc_.store);
+  summary_.meltOutTime = sc_.melting ? sc_.melting->meltOutTime() : -1;
   summary_.insertions.clear();
   for (const RateInsertionModule* m : sc_.insertions) {
     const RateInsertionModule::Account a = m->account(sc_.dt);
-    summary_.insertions.push_back({m->id(), a.massRate, a.scheduled, a.delivered, a.shortfall, a.count});
+    summary_.insertions.push_back({m->id(), a.massRate, a.scheduled, a.delivered, a.shortfall, a.count, m->melted(), m->meltOutTime()});
     const char* unit = a.massRate ? " kg" : " particle(s)";
     if (a.shortfall > 0)
       sc_.log.warn("insertion " + m->id() + " placed " + fmtG(a.delivered) + unit + " of the " + fmtG(a.scheduled) + unit +

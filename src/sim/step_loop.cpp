@@ -204,6 +204,8 @@ void StepLoop::removeRetired() {
   if (global == 0) return;
   invalidateList();
   ParticleStore& s = sc_.store;
+  // Each insertion counts its pieces among them (its melt-out time).
+  for (RateInsertionModule* ins : sc_.insertions) ins->retiring(s, retired, sc_.mpi, sc_.time, sc_.dt);
   std::vector<char> remove(static_cast<std::size_t>(s.nOwned()), 0);
   for (int i : retired) remove[static_cast<std::size_t>(i)] = 1;
   for (int i : retired) sc_.history.drop(s.id()[i]);
@@ -227,10 +229,13 @@ bool StepLoop::addNewParticles() {
       MPI_Allreduce(&mine, &sc_.maxIdSeen, 1, MPI_INT64_T, MPI_MAX, sc_.mpi);
     }
     any = true;
+    const std::int64_t first = sc_.maxIdSeen + 1;
     for (const NewParticle& p : fresh) {
       const int i = addParticleIfOwned(sc_, p.x, p.v, Vec3::Zero(), p.radius, p.material, false, sc_.maxIdSeen + 1);
       if (i >= 0) m->initialiseAdded(sc_.store, i);
     }
+    for (RateInsertionModule* ins : sc_.insertions)
+      if (static_cast<Module*>(ins) == m.get()) ins->idsAssigned(first, static_cast<std::int64_t>(fresh.size()));
   }
   return any;
 }

@@ -25,6 +25,7 @@ std::string Summary::toJson() const {
   s += "  \"particles\": " + std::to_string(particles) + ",\n";
   s += "  \"lost_particles\": " + std::to_string(lostParticles) + ",\n";
   s += "  \"melted_particles\": " + std::to_string(meltedParticles) + ",\n";
+  s += "  \"melt_out_time\": " + (meltOutTime >= 0 ? num(meltOutTime) : std::string("null")) + ",\n";
   s += "  \"wall_s\": " + num(wallSeconds) + ",\n";
   s += "  \"particle_steps_per_s\": " + num(particleStepsPerSecond) + ",\n";
   s += "  \"max_overlap_ratio\": " + num(maxOverlapRatio) + ",\n";
@@ -42,7 +43,8 @@ std::string Summary::toJson() const {
     s += i ? ", " : "";
     s += "{\"id\": \"" + r.id + "\", \"unit\": \"" + (r.massRate ? "kg" : "particles") + "\", \"scheduled\": " + num(r.scheduled) +
          ", \"delivered\": " + num(r.delivered) + ", \"shortfall\": " + num(r.shortfall) +
-         ", \"particles\": " + std::to_string(r.particles) + "}";
+         ", \"particles\": " + std::to_string(r.particles) + ", \"melted\": " + std::to_string(r.melted) +
+         ", \"melt_out_time\": " + (r.meltOutTime >= 0 ? num(r.meltOutTime) : "null") + "}";
   }
   s += "],\n";
   s += "  \"runs\": [";

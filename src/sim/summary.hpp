@@ -24,7 +24,8 @@ struct InsertionRecord {
   std::string id;
   bool massRate = true;
   double scheduled = 0, delivered = 0, shortfall = 0;
-  std::int64_t particles = 0;
+  std::int64_t particles = 0, melted = 0;
+  double meltOutTime = -1;  // its last piece melted (-1: not yet)
 };
 
 struct Summary {
@@ -43,6 +44,7 @@ struct Summary {
   double maxDtRayleighFraction = 0, maxDtHertzFraction = 0, maxDtThermalFraction = 0;
   std::vector<RunRecord> runs;
   std::vector<InsertionRecord> insertions;
+  double meltOutTime = -1;  // the last particle that melts has melted (-1: not yet, or no melting)
   std::string toJson() const;
 };
 

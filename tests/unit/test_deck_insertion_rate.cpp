@@ -81,7 +81,7 @@ TEST(DeckRateInsertion, DisableNamesAnInsertion) {
   expectOne("disable_command id nothing\n", "deck.in:8:20", {"nothing"});
   expectOne("insertion mode rate_in_region id I region box particle_distribution d mass_rate 1\n"
             "status_style {time,id_I.inserted_volume}\n",
-            "deck.in:9:25", {"inserted_volume", "inserted, inserted_mass"});
+            "deck.in:9:25", {"inserted_volume", "inserted, inserted_mass, melted"});
 }
 
 }  // namespace
