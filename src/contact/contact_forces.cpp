@@ -415,8 +415,15 @@ void ContactForces::pickWallCandidates(const ParticleStore& store, double margin
 
 void ContactForces::pickWall(std::size_t k, const ParticleStore& store) {
   wallCand_[k].clear();
-  walls_[k]->pick(store.nOwned(), store.x(), store.radius(), pickMargin_ + wallSlack_[k], now(), wallCand_[k],
-                  wallCache_[k]);
+  const double* rad = store.radius();
+  if (inert_ && inert_->size() >= static_cast<std::size_t>(store.nOwned())) {
+    // An inert particle reaches no wall: a radius of -infinity fails every wall's test.
+    pickRadius_.assign(rad, rad + store.nOwned());
+    for (int i = 0; i < store.nOwned(); ++i)
+      if ((*inert_)[static_cast<std::size_t>(i)]) pickRadius_[static_cast<std::size_t>(i)] = -std::numeric_limits<double>::infinity();
+    rad = pickRadius_.data();
+  }
+  walls_[k]->pick(store.nOwned(), store.x(), rad, pickMargin_ + wallSlack_[k], now(), wallCand_[k], wallCache_[k]);
 }
 
 void ContactForces::compute(ParticleStore& store, const NeighborList& list, double dt) {

@@ -55,6 +55,9 @@ class ContactForces {
   // Histories of active contacts -> store (before migration); store -> pairs (after a rebuild,
   // which also picks the wall candidates with the neighbour skin).
   void save(const ParticleStore& store, const NeighborList& list, ContactHistoryStore& out) const;
+  // Particles that take part in no contact (melting remnants), per local particle; read
+  // at each wall pick. Null: none.
+  void setInert(const std::vector<char>* mask) { inert_ = mask; }
   void load(const ParticleStore& store, const NeighborList& list, const ContactHistoryStore& in, double skin);
   const ContactStats& stats() const { return stats_; }
 
@@ -106,6 +109,8 @@ class ContactForces {
   std::vector<WallCache> wallCache_;
   std::vector<double> wallSlack_;
   double pickMargin_ = 0;
+  const std::vector<char>* inert_ = nullptr;  // per local particle (setInert)
+  std::vector<double> pickRadius_;
   // Per wall k, its contacts [start[k], start[k+1]): key, owned index, spring, touching,
   // overlap, force and torque on the wall.
   struct WallHits {

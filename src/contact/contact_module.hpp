@@ -44,8 +44,12 @@ class ContactModule final : public Module {
     if (forces_) forces_->save(s, list, out);
   }
   void afterListBuilt(const ParticleStore& s, const NeighborList& list, const ContactHistoryStore& in, double skin) override {
+    forces_->setInert(inert_);
     forces_->load(s, list, in, skin + wallReach_);
   }
+  // Particles without contacts (per local particle, refreshed before each list build; the
+  // same mask the list was built with). Null: none.
+  void setInert(const std::vector<char>* mask) { inert_ = mask; }
   // Walls also report the particles up to this far (m) beyond contact + skin, with their
   // gap as a negative overlap: for what interacts with walls apart (radiation). Set before
   // the list is built (a module's prepareRun).
@@ -53,6 +57,7 @@ class ContactModule final : public Module {
 
  private:
   double wallReach_ = 0;
+  const std::vector<char>* inert_ = nullptr;
   std::unique_ptr<MaterialTable> materials_;
   std::unique_ptr<ContactForces> forces_;
 };

@@ -61,7 +61,9 @@ bool MeltingModule::belowMinimum(double r) const {
 void MeltingModule::prepareRun(StepContext& ctx) {
   const ParticleStore& s = ctx.store;
   int small = 0;
-  for (int i = 0; i < s.nOwned(); ++i) small += melts(s, i) && belowMinimum(s.radius()[i]) ? 1 : 0;
+  // Remnants (melted below it) continue; a particle that starts below it is a mistake.
+  for (int i = 0; i < s.nOwned(); ++i)
+    small += melts(s, i) && belowMinimum(s.radius()[i]) && s.radius()[i] == s.col<double>(fR0_)[i] ? 1 : 0;
   int g = 0;
   MPI_Allreduce(&small, &g, 1, MPI_INT, MPI_SUM, ctx.comm.mpi());
   if (g > 0)
@@ -145,22 +147,47 @@ void MeltingModule::frontMelt(ParticleStore& s, int i, const thermal::ShellParam
 int MeltingModule::selectRemovals(const ParticleStore& s) {
   doomed_.clear();
   thermal::LocalBooks& b = heat_.localBooks();
-  for (int i = 0; i < s.nOwned(); ++i)
-    if (melts(s, i) && belowMinimum(s.radius()[i])) {
-      doomed_.push_back(i);
-      // The remnant joins the liquid where it was, as melt would; removed_* count it.
-      const double E = heat_.particleEnergy(s, i);
-      b.removedMass += s.mass()[i];
-      b.removedEnergy += E;
-      liquidIn(i, s.mass()[i]);
-      b.liquidEnergy += E;
-    }
+  for (int i = 0; i < s.nOwned(); ++i) {
+    if (!melts(s, i)) continue;
+    const double m = s.mass()[i], r0 = s.col<double>(fR0_)[i];
+    // Gone: melted to nothing, or to round-off of what it was. A remnant so small that the
+    // heat of one step brings it to the fluid's temperature melts the fraction
+    // c (Tf - Tmelt) / L of itself per step, which never reaches zero, and its radius
+    // underflows long before its mass does.
+    if (m > 0 && !(belowMinimum(s.radius()[i]) && m <= kGoneFraction * heat_.density(static_cast<int>(s.material()[i])) * 4.0 / 3.0 * M_PI * r0 * r0 * r0))
+      continue;
+    doomed_.push_back(i);
+    // What is left (at most 1e-12 of the piece) and its heat join the liquid as melt; its
+    // latent heat is that round-off of the piece's.
+    const double E = heat_.particleEnergy(s, i);
+    b.molten += m;
+    liquidIn(i, m);
+    b.liquidEnergy += E;
+  }
   return static_cast<int>(doomed_.size());
 }
 
+const std::vector<char>& MeltingModule::inertMask(const ParticleStore& s) {
+  inert_.assign(static_cast<std::size_t>(s.size()), 0);
+  for (int i = 0; i < s.size(); ++i) inert_[static_cast<std::size_t>(i)] = melts(s, i) && belowMinimum(s.radius()[i]) ? 1 : 0;
+  return inert_;
+}
+
 void MeltingModule::endOfStep(StepContext& ctx) {
+  // A particle that crossed the threshold this step becomes a remnant: held still, so it
+  // neither moves nor needs a step that resolves it (the list drops it at the removals).
+  ParticleStore& s = ctx.store;
+  newRemnants_ = 0;
+  for (int i = 0; i < s.nOwned(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (melts(s, i) && s.mass()[i] > 0 && belowMinimum(s.radius()[i]) && !(k < inert_.size() && inert_[k])) {
+      s.fixedFlag()[i] = 1;
+      s.v()[i] = Vec3::Zero();
+      s.omega()[i] = Vec3::Zero();
+      ++newRemnants_;
+    }
+  }
   // One small reduction per step: whether this step's removals leave no particle that melts.
-  const ParticleStore& s = ctx.store;
   std::int64_t local[2] = {static_cast<std::int64_t>(doomed_.size()), 0}, global[2] = {0, 0};
   for (int i = 0; i < s.nOwned(); ++i) local[1] += melts(s, i) ? 1 : 0;
   local[1] -= local[0];

@@ -63,7 +63,7 @@ std::vector<int> NeighborList::spatialOrder(const ParticleStore& store, const Ca
 }
 
 void NeighborList::build(const ParticleStore& store, double skin, const Vec3& lo, const Vec3& hi,
-                         double binSize, const CanonicalGrid& order, const Vec3* xOrder, double farSkin) {
+                         double binSize, const CanonicalGrid& order, const Vec3* xOrder, double farSkin, const char* inert) {
   const double reach = std::max(skin, farSkin);
   if (!xOrder) xOrder = store.x();
   const BinGrid g(lo, hi, binSize);
@@ -140,6 +140,7 @@ void NeighborList::build(const ParticleStore& store, double skin, const Vec3& lo
     for (const int j : cand) {
       const double cut = r[i] + r[j] + skin;
       const bool near = (pi - pos[static_cast<std::size_t>(j)]).squaredNorm() < cut * cut;
+      if (near && inert && (inert[i] || inert[j])) continue;
       (near ? pairs_ : far_).push_back(id[i] < id[j] ? Pair{i, j} : Pair{j, i});
     }
   }

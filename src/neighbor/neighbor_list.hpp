@@ -39,8 +39,11 @@ class NeighborList {
   // applied to xOrder (x_rebuild of every local particle, ghosts included; x when null):
   // pairs() within ra + rb + skin, farPairs() the others within ra + rb + farSkin (none
   // when farSkin <= skin).
+  // inert (per local particle, or null): a pair with an inert particle is never a contact
+  // pair; it is a far pair when it lies beyond contact + skin (a melting remnant, which no
+  // longer collides but may still radiate).
   void build(const ParticleStore& store, double skin, const Vec3& lo, const Vec3& hi, double binSize,
-             const CanonicalGrid& order, const Vec3* xOrder = nullptr, double farSkin = 0);
+             const CanonicalGrid& order, const Vec3* xOrder = nullptr, double farSkin = 0, const char* inert = nullptr);
 
   const std::vector<Pair>& pairs() const { return pairs_; }
   const std::vector<Pair>& farPairs() const { return far_; }

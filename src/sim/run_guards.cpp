@@ -97,7 +97,7 @@ void RunGuards::checkMeltingRemnants(double tRayInserted) {
   if (g >= 1e300) return;
   const double rOk = rDel * dt / (ck.rayleighFraction * g);  // t_R scales with r
   const SourceLoc& where = sc_.melting->config().loc;
-  const std::string what = "melting particles shrink to the deletion radius " + fmtG(rDel) + " m, where the Rayleigh time is " + fmtG(g) +
+  const std::string what = "melting particles collide down to the threshold radius " + fmtG(rDel) + " m, where the Rayleigh time is " + fmtG(g) +
                            " s, and the time step is " + fmtG(dt / g, 3) + " of it";
   const std::string fix = "raise minimum_radius to " + fmtG(rOk, 3) + " m (or minimum_volume to " +
                           fmtG(4.0 / 3.0 * M_PI * rOk * rOk * rOk, 3) + " m^3), or use a time step below " +

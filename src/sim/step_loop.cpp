@@ -181,7 +181,16 @@ void StepLoop::rebuild(bool scheduled) {
   }
   s.permuteOwned(NeighborList::spatialOrder(s, order, s.col<Vec3>(sc_.fXRef)));
   sc_.comm->exchangeGhosts(s, listCut);
-  sc_.list.build(s, contactSkin, lo, hi, listCut, order, s.col<Vec3>(sc_.fXRef), std::max(reach, contactSkin));
+  const char* inert = nullptr;
+#if MELTDEM_THERMAL
+  // Melting remnants below the threshold take part in no contact (melting/melting_module.hpp).
+  if (sc_.melting) {
+    const std::vector<char>& mask = sc_.melting->inertMask(s);
+    inert = mask.data();
+    sc_.contact->setInert(&mask);
+  }
+#endif
+  sc_.list.build(s, contactSkin, lo, hi, listCut, order, s.col<Vec3>(sc_.fXRef), std::max(reach, contactSkin), inert);
   for (auto& m : sc_.modules) m->afterListBuilt(s, sc_.list, sc_.history, sc_.skinUsed);
   sc_.listValid = true;
   ++sc_.rebuilds;
@@ -199,9 +208,14 @@ void StepLoop::removeRetired() {
   // Deletion is a per-particle rule on the owner; ghosts elsewhere go with the rebuild.
   std::vector<int> retired;
   for (auto& m : sc_.modules) m->removals(retired);
-  int local = static_cast<int>(retired.size()), global = 0;
-  MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_SUM, sc_.mpi);
-  if (global == 0) return;
+  int local[2] = {static_cast<int>(retired.size()), 0}, all[2] = {0, 0};
+#if MELTDEM_THERMAL
+  // A new melting remnant leaves the contacts: the list is rebuilt without it.
+  if (sc_.melting) local[1] = sc_.melting->newRemnants();
+#endif
+  MPI_Allreduce(local, all, 2, MPI_INT, MPI_SUM, sc_.mpi);
+  const int global = all[0];
+  if (global == 0 && all[1] == 0) return;
   invalidateList();
   ParticleStore& s = sc_.store;
   // Each insertion counts its pieces among them (its melt-out time).

@@ -24,9 +24,9 @@ using namespace meltdem;
 namespace {
 // minimumVolume: both beds' remnants are deleted at 3e-10 m^3 (r = 0.42 mm), where their
 // Rayleigh time is still above the time step (at 1e-11 m^3 it is half the step: a remnant
-// pinched against the floor overlapped it by 59 % and stopped the run). The shell bed's
-// small spheres go at about step 6500, the large ones at about 14500: a checkpoint at 10000
-// falls between.
+// pinched against the floor overlapped it by 59 % and stopped the run). Below it a remnant
+// is out of the contacts and melts on until it is gone; the checkpoint test writes its
+// checkpoint halfway through the removals.
 std::string deck(const std::string& model, const std::string& tail, double fluidT = 360, const std::string& minimumVolume = "1e-11") {
   return "simulation_domain low (0,0,0) high (0.03,0.03,0.02)\n"
          "boundary_conditions x periodic y periodic z fixed\n"
@@ -105,11 +105,26 @@ TEST(MeltingMpi, ShellBedCheckpointWhileDeletingResumesToTheSameEnd) {
   const testsupport::TempDir scratch;
   const std::string dir = scratch.path();
   const std::string model = "internal_temperature_model shell number_of_shells 6";
-  auto straight = testsupport::runDeck(deck(model, "simulate time_steps 20000\n", 360, "3e-10"), {}, MPI_COMM_WORLD);
+  // The checkpoint falls halfway between the first and the last removal of the straight run
+  // (global counts: the same step on every rank).
+  std::int64_t firstDrop = -1, lastDrop = -1, seen = 800;
+  auto straight = testsupport::runDeck(deck(model, "simulate time_steps 20000\n", 360, "3e-10"),
+                                       [&](const Simulation& s) {
+                                         const std::int64_t n = s.globalCount();
+                                         if (n < seen) {
+                                           if (firstDrop < 0) firstDrop = s.step();
+                                           lastDrop = s.step();
+                                         }
+                                         seen = n;
+                                       },
+                                       MPI_COMM_WORLD);
+  ASSERT_GT(firstDrop, 0);
+  const std::int64_t at = (firstDrop + lastDrop) / 2;
   const std::string cp = dir + "/melt.h5";
-  auto first = testsupport::runDeck(
-      deck(model, "simulate time_steps 10000\nwrite_restart " + cp + "\nsimulate time_steps 10000\n", 360, "3e-10"), {},
-      MPI_COMM_WORLD);
+  auto first = testsupport::runDeck(deck(model, "simulate time_steps " + std::to_string(at) + "\nwrite_restart " + cp +
+                                                    "\nsimulate time_steps " + std::to_string(20000 - at) + "\n",
+                                         360, "3e-10"),
+                                    {}, MPI_COMM_WORLD);
   const std::int64_t atCheckpointLeft = first->globalCount();
   const io::CheckpointInfo info = io::inspectCheckpoint(cp);
   io::Deck stored = io::parseDeckString(info.deck, cp, "", {});
@@ -123,8 +138,10 @@ TEST(MeltingMpi, ShellBedCheckpointWhileDeletingResumesToTheSameEnd) {
   const HeatBooks a = straight->heatBooks(), r = resumed->heatBooks();
   const std::int64_t straightLeft = straight->globalCount(), resumedLeft = resumed->globalCount();
   if (rank == 0)
-    std::printf("shell bed: %lld -> %lld particles (checkpoint at step 10000 with %lld in the file), molten %.6e / %.6e kg\n",
-                static_cast<long long>(800), static_cast<long long>(straightLeft),
+    std::printf("shell bed: %lld -> %lld particles, removals from step %lld to %lld (checkpoint at step %lld with %lld in the "
+                "file), molten %.6e / %.6e kg\n",
+                static_cast<long long>(800), static_cast<long long>(straightLeft), static_cast<long long>(firstDrop),
+                static_cast<long long>(lastDrop), static_cast<long long>(at),
                 static_cast<long long>(info.particles), a.moltenMass, r.moltenMass);
   EXPECT_LT(info.particles, 800) << "no particle was deleted before the checkpoint";
   EXPECT_GT(info.particles, straightLeft) << "no particle was deleted after the checkpoint";

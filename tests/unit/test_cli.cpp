@@ -215,12 +215,12 @@ TEST(Cli, MeltingRemnantsBelowTheRayleighLimitAreWarnedWithTheRadiusThatFixesIt)
   const Result r = run("run " + (d / "small.in").string() + " --out " + (d / "o1").string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("small.in:7:1"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("deletion radius"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("threshold radius"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("raise minimum_radius to 0.000675"), std::string::npos) << r.output;
   write(d / "large.in", withMinimum("minimum_radius 0.0007"));
   const Result ok = run("run " + (d / "large.in").string() + " --out " + (d / "o2").string());
   EXPECT_EQ(ok.code, 0) << ok.output;
-  EXPECT_EQ(ok.output.find("deletion radius"), std::string::npos) << ok.output;
+  EXPECT_EQ(ok.output.find("threshold radius"), std::string::npos) << ok.output;
 }
 
 // A run that melts away: the temperatures of an empty run are empty fields (NaN for pandas),

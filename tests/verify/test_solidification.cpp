@@ -88,13 +88,14 @@ struct ShellRun {
   double worstMass = 0, worstEnergy = 0;
 };
 
-ShellRun scrap(double dt, double liquidPerCell, double endTime) {
+ShellRun scrap(double dt, double liquidPerCell, double endTime, double minimumRadius = 1e-3) {
   const Ball b{7800, 30, 600, 270e3, 1800, 0.025, 300};
   const std::string fluid = "fluid_temperature 1900 heat_transfer_coefficient 5000 cell_size 0.1 initial_liquid_mass " +
                             std::to_string(liquidPerCell);
   ShellRun out;
   auto sim = testsupport::runDeck(
-      deck(b, "internal_temperature_model shell number_of_shells 10", "minimum_radius 1e-3 enable_liquid_solidification yes", fluid,
+      deck(b, "internal_temperature_model shell number_of_shells 10",
+           "minimum_radius " + std::to_string(minimumRadius) + " enable_liquid_solidification yes", fluid,
            "", dt, "simulate time " + std::to_string(endTime) + "\n"),
       [&](const Simulation& s) {
         if (s.particles().nOwned() == 0) {
@@ -140,10 +141,10 @@ TEST(Solidification, ShellScrapFreezesThenRemeltsWithBooksClosed) {
     EXPECT_NEAR((r.goneAt - r.maxRadiusAt) / remelt, 1.0, 0.25);
     EXPECT_LT(r.worstMass, 1e-12);
     EXPECT_LT(r.worstEnergy, 1e-10);
-    // Everything that was solid or liquid is liquid at the end: the deleted remnant joined
-    // its cell (removed_mass only counts it).
+    // Everything that was solid or liquid is liquid at the end, all of it as melt: the
+    // remnant melted to nothing before it was removed.
     EXPECT_NEAR(r.books.liquidMass / (m0 + 20.0), 1.0, 1e-12);
-    EXPECT_GT(r.books.removedMass, 0.0);
+    EXPECT_EQ(r.books.removedMass, 0.0);
   }
 }
 
@@ -260,4 +261,31 @@ TEST(Solidification, NoLiquidToFreezeGivesTheSameBitsAsWithoutTheFlag) {
     EXPECT_EQ(hb.moltenMass, 0.0);
     EXPECT_GT(hb.wallHeat, 0.0) << "the plate should heat the bed";
   }
+}
+
+// A remnant below minimum_radius keeps melting until its mass is gone (issue 32 item 1):
+// the scrap piece above at the threshold 5 mm (the scene's) and 0.5 mm. Melt-out must not
+// depend on it beyond 0.5 % (before, the piece was deleted at the threshold: gone at
+// 161.35 s with 5 mm, 180.20 s with 0.5 mm, 10 % apart), and every kilogram is melt:
+// molten = initial + frozen-on to 1e-12, removed 0.
+TEST(Solidification, RemnantMeltsOutWhateverTheThreshold) {
+  const double R0 = 0.025, m0 = 7800 * 4.0 / 3.0 * M_PI * R0 * R0 * R0;
+  double gone[2] = {0, 0};
+  int k = 0;
+  for (double rmin : {5e-3, 5e-4}) {
+    const WallTimer t;
+    const ShellRun r = scrap(0.05, 20.0, 260, rmin);
+    gone[k++] = r.goneAt;
+    std::printf("minimum_radius %.1e m: melted out at %.2f s, molten %.12e kg = initial %.12e + frozen %.12e (rel err %.1e), "
+                "removed %.1e kg, worst mass error %.1e, worst energy error %.1e, wall %.2f s\n",
+                rmin, r.goneAt, r.books.moltenMass, m0, r.books.solidifiedMass,
+                r.books.moltenMass / (m0 + r.books.solidifiedMass) - 1, r.books.removedMass, r.worstMass, r.worstEnergy, t.seconds());
+    ASSERT_GT(r.goneAt, 0) << "the piece should have melted out";
+    EXPECT_NEAR(r.books.moltenMass / (m0 + r.books.solidifiedMass), 1.0, 1e-12);
+    EXPECT_EQ(r.books.removedMass, 0.0);
+    EXPECT_LT(r.worstMass, 1e-12);
+    EXPECT_LT(r.worstEnergy, 1e-10);
+  }
+  std::printf("melt-out at 5 mm vs 0.5 mm: %.3f vs %.3f s (%.2e relative)\n", gone[0], gone[1], gone[0] / gone[1] - 1);
+  EXPECT_NEAR(gone[0] / gone[1], 1.0, 5e-3);
 }
