@@ -165,7 +165,9 @@ void Simulation::writeSummary() {
   }
   summary_.particleStepsPerSecond = runWall > 0 ? particleSteps / runWall : 0;
   summary_.checksum = stateChecksum(sc_.mpi, sc_.store);
+#if MELTDEM_THERMAL
   summary_.meltOutTime = sc_.melting ? sc_.melting->meltOutTime() : -1;
+#endif
   summary_.insertions.clear();
   for (const RateInsertionModule* m : sc_.insertions) {
     const RateInsertionModule::Account a = m->account(sc_.dt);
