@@ -182,7 +182,16 @@ void StepLoop::rebuild(bool scheduled) {
   }
   s.permuteOwned(NeighborList::spatialOrder(s, order, s.col<Vec3>(sc_.fXRef)));
   sc_.comm->exchangeGhosts(s, listCut);
-  sc_.list.build(s, contactSkin, lo, hi, listCut, order, s.col<Vec3>(sc_.fXRef), std::max(reach, contactSkin));
+  const char* inert = nullptr;
+#if MELTDEM_THERMAL
+  // Melting remnants below the threshold take part in no contact (melting/melting_module.hpp).
+  if (sc_.melting) {
+    const std::vector<char>& mask = sc_.melting->inertMask(s);
+    inert = mask.data();
+    sc_.contact->setInert(&mask);
+  }
+#endif
+  sc_.list.build(s, contactSkin, lo, hi, listCut, order, s.col<Vec3>(sc_.fXRef), std::max(reach, contactSkin), inert);
   for (auto& m : sc_.modules) m->afterListBuilt(s, sc_.list, sc_.history, sc_.skinUsed);
   sc_.listValid = true;
   ++sc_.rebuilds;
@@ -200,11 +209,18 @@ void StepLoop::removeRetired() {
   // Deletion is a per-particle rule on the owner; ghosts elsewhere go with the rebuild.
   std::vector<int> retired;
   for (auto& m : sc_.modules) m->removals(retired);
-  int local = static_cast<int>(retired.size()), global = 0;
-  MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_SUM, sc_.mpi);
-  if (global == 0) return;
+  int local[2] = {static_cast<int>(retired.size()), 0}, all[2] = {0, 0};
+#if MELTDEM_THERMAL
+  // A new melting remnant leaves the contacts: the list is rebuilt without it.
+  if (sc_.melting) local[1] = sc_.melting->newRemnants();
+#endif
+  MPI_Allreduce(local, all, 2, MPI_INT, MPI_SUM, sc_.mpi);
+  const int global = all[0];
+  if (global == 0 && all[1] == 0) return;
   invalidateList();
   ParticleStore& s = sc_.store;
+  // Each insertion counts its pieces among them (its melt-out time).
+  for (RateInsertionModule* ins : sc_.insertions) ins->retiring(s, retired, sc_.mpi, sc_.time, sc_.dt);
   std::vector<char> remove(static_cast<std::size_t>(s.nOwned()), 0);
   for (int i : retired) remove[static_cast<std::size_t>(i)] = 1;
   for (int i : retired) sc_.history.drop(s.id()[i]);
@@ -228,10 +244,13 @@ bool StepLoop::addNewParticles() {
       MPI_Allreduce(&mine, &sc_.maxIdSeen, 1, MPI_INT64_T, MPI_MAX, sc_.mpi);
     }
     any = true;
+    const std::int64_t first = sc_.maxIdSeen + 1;
     for (const NewParticle& p : fresh) {
       const int i = addParticleIfOwned(sc_, p.x, p.v, Vec3::Zero(), p.radius, p.material, false, sc_.maxIdSeen + 1);
       if (i >= 0) m->initialiseAdded(sc_.store, i);
     }
+    for (RateInsertionModule* ins : sc_.insertions)
+      if (static_cast<Module*>(ins) == m.get()) ins->idsAssigned(first, static_cast<std::int64_t>(fresh.size()));
   }
   return any;
 }

@@ -88,13 +88,14 @@ struct ShellRun {
   double worstMass = 0, worstEnergy = 0;
 };
 
-ShellRun scrap(double dt, double liquidPerCell, double endTime) {
+ShellRun scrap(double dt, double liquidPerCell, double endTime, double minimumRadius = 1e-3) {
   const Ball b{7800, 30, 600, 270e3, 1800, 0.025, 300};
   const std::string fluid = "fluid_temperature 1900 heat_transfer_coefficient 5000 cell_size 0.1 initial_liquid_mass " +
                             std::to_string(liquidPerCell);
   ShellRun out;
   auto sim = testsupport::runDeck(
-      deck(b, "internal_temperature_model shell number_of_shells 10", "minimum_radius 1e-3 enable_liquid_solidification yes", fluid,
+      deck(b, "internal_temperature_model shell number_of_shells 10",
+           "minimum_radius " + std::to_string(minimumRadius) + " enable_liquid_solidification yes", fluid,
            "", dt, "simulate time " + std::to_string(endTime) + "\n"),
       [&](const Simulation& s) {
         if (s.particles().nOwned() == 0) {
@@ -140,10 +141,10 @@ TEST(Solidification, ShellScrapFreezesThenRemeltsWithBooksClosed) {
     EXPECT_NEAR((r.goneAt - r.maxRadiusAt) / remelt, 1.0, 0.25);
     EXPECT_LT(r.worstMass, 1e-12);
     EXPECT_LT(r.worstEnergy, 1e-10);
-    // Everything that was solid or liquid is liquid at the end: the deleted remnant joined
-    // its cell (removed_mass only counts it).
+    // Everything that was solid or liquid is liquid at the end, all of it as melt: the
+    // remnant melted to nothing before it was removed.
     EXPECT_NEAR(r.books.liquidMass / (m0 + 20.0), 1.0, 1e-12);
-    EXPECT_GT(r.books.removedMass, 0.0);
+    EXPECT_EQ(r.books.removedMass, 0.0);
   }
 }
 
@@ -191,4 +192,100 @@ TEST(Solidification, MinimumVolumeAboveAnInsertedParticleIsRefused) {
   testsupport::expectRefused(deck(b, "", "minimum_volume 1e-6", "fluid_temperature 300 heat_transfer_coefficient 10", "", 1e-3,
                                   "simulate time_steps 1\n"),
                              {"test.in:5:1", "below the deletion threshold"});
+}
+
+namespace {
+// A tin bed of 2 x 2 x 2 fixed spheres on a plate at 480 K, in gas at 600 K (above Tmelt
+// 505 K) and no liquid anywhere (initial_liquid_mass 0). `flag` is appended to
+// enable_particle_melting.
+std::string dryBed(const std::string& model, const std::string& flag) {
+  std::string d =
+      "simulation_domain low (-0.02,-0.02,0) high (0.02,0.02,0.04)\n"
+      "materials {tin}\n"
+      "material_properties tin density 7300 youngsModulus 5e7 poissonsRatio 0.3 coefficientRestitution 0.5 "
+      "coefficientFriction 0.5 thermalConductivity 67 thermalCapacity 230 latentHeat 59e3 Tmelt 505\n"
+      "primitive_wall id plate material tin type plane normal_axis z offset 0 temperature 480\n"
+      "enable_heat_transfer initial_particle_temperature 300 id heat " +
+      model +
+      "\n"
+      "enable_particle_melting minimum_radius 1e-4" +
+      flag +
+      "\n"
+      "enable_cfd_coupling model builtin fluid_temperature 600 heat_transfer_coefficient 200 initial_liquid_mass 0 "
+      "cell_size 0.01\n"
+      "particle_template id s material tin radius 0.005\n";
+  for (int k = 0; k < 8; ++k) {
+    char buf[160];
+    // Overlapping by 1 % of a radius, the bottom layer on the plate: contacts conduct.
+    std::snprintf(buf, sizeof buf, "create_particle template s position (%g,%g,%g) fixed yes\n", (k & 1 ? 1 : -1) * 0.00495,
+                  (k & 2 ? 1 : -1) * 0.00495, (k & 4 ? 0.01485 : 0.00495));
+    d += buf;
+  }
+  return d + "simulation_timestep 1e-4\nsimulate time 0.2\n";
+}
+}  // namespace
+
+// Solidification needs liquid: a deck with enable_liquid_solidification and no liquid in
+// any cell runs the same bits as without it (issue 32 item 3). Compared bit for bit:
+// every temperature (shells too), mass, radius and the heat books. Before the fix the flag
+// held every cold shell surface in the hot gas at Tmelt from step 1.
+TEST(Solidification, NoLiquidToFreezeGivesTheSameBitsAsWithoutTheFlag) {
+  for (const std::string model : {"internal_temperature_model shell number_of_shells 5", "internal_temperature_model uniform"}) {
+    const WallTimer t;
+    auto off = testsupport::runDeck(dryBed(model, ""));
+    auto on = testsupport::runDeck(dryBed(model, " enable_liquid_solidification yes"));
+    const ParticleStore& a = off->particles();
+    const ParticleStore& b = on->particles();
+    ASSERT_EQ(a.nOwned(), b.nOwned());
+    std::vector<std::string> fields{"temperature"};
+    if (model.find("shell") != std::string::npos) fields.push_back("shell_temperature");
+    int differ = 0;
+    for (const std::string& f : fields) {
+      const FieldId fa = a.registry().find(f), fb = b.registry().find(f);
+      const int w = a.registry().info(fa).width;
+      for (int k = 0; k < a.nOwned() * w; ++k) differ += a.col<double>(fa)[k] != b.col<double>(fb)[k];
+    }
+    for (int i = 0; i < a.nOwned(); ++i) differ += (a.mass()[i] != b.mass()[i]) + (a.radius()[i] != b.radius()[i]);
+    const HeatBooks ha = off->heatBooks(), hb = on->heatBooks();
+    std::printf("%s: %d values differ; mean T %.17g vs %.17g K, max T %.6f K (Tmelt 505), wall heat %.17g vs %.17g J, "
+                "molten %.3e kg, solidified %.3e kg, wall %.2f s\n",
+                model.c_str(), differ, ha.meanT, hb.meanT, hb.maxT, ha.wallHeat, hb.wallHeat, hb.moltenMass, hb.solidifiedMass,
+                t.seconds());
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(ha.meanT, hb.meanT);
+    EXPECT_EQ(ha.wallHeat, hb.wallHeat);
+    EXPECT_EQ(ha.convected, hb.convected);
+    EXPECT_EQ(ha.thermalEnergy, hb.thermalEnergy);
+    EXPECT_EQ(hb.solidifiedMass, 0.0);
+    // The deck stays dry: nothing melted, so no cell ever held liquid to freeze.
+    EXPECT_EQ(hb.moltenMass, 0.0);
+    EXPECT_GT(hb.wallHeat, 0.0) << "the plate should heat the bed";
+  }
+}
+
+// A remnant below minimum_radius keeps melting until its mass is gone (issue 32 item 1):
+// the scrap piece above at the threshold 5 mm (the scene's) and 0.5 mm. Melt-out must not
+// depend on it beyond 0.5 % (before, the piece was deleted at the threshold: gone at
+// 161.35 s with 5 mm, 180.20 s with 0.5 mm, 10 % apart), and every kilogram is melt:
+// molten = initial + frozen-on to 1e-12, removed 0.
+TEST(Solidification, RemnantMeltsOutWhateverTheThreshold) {
+  const double R0 = 0.025, m0 = 7800 * 4.0 / 3.0 * M_PI * R0 * R0 * R0;
+  double gone[2] = {0, 0};
+  int k = 0;
+  for (double rmin : {5e-3, 5e-4}) {
+    const WallTimer t;
+    const ShellRun r = scrap(0.05, 20.0, 260, rmin);
+    gone[k++] = r.goneAt;
+    std::printf("minimum_radius %.1e m: melted out at %.2f s, molten %.12e kg = initial %.12e + frozen %.12e (rel err %.1e), "
+                "removed %.1e kg, worst mass error %.1e, worst energy error %.1e, wall %.2f s\n",
+                rmin, r.goneAt, r.books.moltenMass, m0, r.books.solidifiedMass,
+                r.books.moltenMass / (m0 + r.books.solidifiedMass) - 1, r.books.removedMass, r.worstMass, r.worstEnergy, t.seconds());
+    ASSERT_GT(r.goneAt, 0) << "the piece should have melted out";
+    EXPECT_NEAR(r.books.moltenMass / (m0 + r.books.solidifiedMass), 1.0, 1e-12);
+    EXPECT_EQ(r.books.removedMass, 0.0);
+    EXPECT_LT(r.worstMass, 1e-12);
+    EXPECT_LT(r.worstEnergy, 1e-10);
+  }
+  std::printf("melt-out at 5 mm vs 0.5 mm: %.3f vs %.3f s (%.2e relative)\n", gone[0], gone[1], gone[0] / gone[1] - 1);
+  EXPECT_NEAR(gone[0] / gone[1], 1.0, 5e-3);
 }
