@@ -48,7 +48,10 @@ RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::
       network_({emissivities(cfg, materials), cfg.maxRelativeRadius,
                 cfg.surroundingsTemperature.value_or(cfg.initialParticleTemperature), cfg.radiationRays,
                 cfg.refractoryWalls},
-               addScaleField(store), addReferenceField(store)) {
+               addScaleField(store), addReferenceField(store),
+               store.addField({"radiation_far_shares", FieldType::Double, RadiationNetwork::kFarSlots, kMigrate | kCheckpoint}),
+               store.addField({"radiation_far_reference", FieldType::Double, RadiationNetwork::kFarRefSlots,
+                               kMigrate | kCheckpoint})) {
   const FieldId held = addHeldField(store);
   heat.setRadiation(&network_, held, addBookedField(store));
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/errors.hpp"
+
 namespace meltdem::thermal {
 
 namespace {
@@ -19,8 +21,9 @@ Vec3 refPosition(const double* ref, int i) {
 double refRadius(const double* ref, int i) { return ref[4 * static_cast<std::size_t>(i) + 3]; }
 }  // namespace
 
-RadiationNetwork::RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField)
-    : set_(std::move(settings)), fScale_(scaleField), fRef_(refField) {
+RadiationNetwork::RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField, FieldId farField,
+                                   FieldId farRefField)
+    : set_(std::move(settings)), fScale_(scaleField), fRef_(refField), fFar_(farField), fFarRef_(farRefField) {
   env4_ = pow4(set_.surroundings);
 }
 
@@ -185,17 +188,38 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
     if (flag[i] & kUsed) used_[static_cast<std::size_t>(i)] = sumPairFractions(i, afScaled_.data());
   setScene(comm, contacts, time);
   const std::size_t stride = scene_.surfaces.size() + 1;
-  const bool all = farStride_ != stride || farG_.size() != stride * static_cast<std::size_t>(n) || free_ != freeSeen_;
-  freeSeen_ = free_;
-  if (all) {
-    farStride_ = stride;
-    farG_.assign(stride * static_cast<std::size_t>(n), 0.0);
-    farWalls_.assign(static_cast<std::size_t>(n), 0.0);
-    fEnv_.assign(static_cast<std::size_t>(n), 0.0);
+  if (stride > kFarSlots)
+    throw RuntimeFailure("radiation sees " + std::to_string(stride - 1) +
+                         " walls held at a temperature (or refractory), more than " + std::to_string(kFarSlots - 1) +
+                         ": join some into one mesh (a mesh is one surface however many triangles it has)");
+  farStride_ = stride;
+  farBase_.resize(static_cast<std::size_t>(n));
+  farWalls_.resize(static_cast<std::size_t>(n));
+  fEnv_.resize(static_cast<std::size_t>(n));
+  // A particle is traced again when surfaces move, or its own trace is stale: the surfaces
+  // changed (their count, the bath's level), it moved or its radius or far fraction changed
+  // beyond kFarRefresh, or it had no far field and has one now. The rule reads only the
+  // particle's own fields: the same on any rank count and after a restart.
+  const bool all = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.moves(); });
+  const double level = free_ ? free_->level : 0.0;
+  const double* farRef = s.col<double>(fFarRef_);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t iu = static_cast<std::size_t>(i);
+    const double f = std::max(0.0, 1 - used_[iu]), r = refRadius(ref, i), tol = kFarRefresh * r;
+    const double* q = farRef + kFarRefSlots * iu;
+    const bool stale = all || q[3] == 0 || q[5] != static_cast<double>(stride) || q[6] != level ||
+                       (refPosition(ref, i) - Vec3(q[0], q[1], q[2])).squaredNorm() > tol * tol || std::abs(r - q[3]) > tol ||
+                       std::abs(f - q[4]) > kFarFractionRefresh || (q[4] == 0) != (f == 0);
+    if (stale) traceFarField(s, i);
+    // This step's fraction times the shares of the last trace.
+    const double* sh = s.col<double>(fFar_) + kFarSlots * iu;
+    farBase_[iu] = kStefanBoltzmann * epsOf(i) * area_[iu] * f;
+    double walls = 0;
+    for (std::size_t k = 0; k + 1 < stride; ++k)
+      if (scene_.surfaces[k].sink) walls += sh[k];
+    farWalls_[iu] = f * walls;
+    fEnv_[iu] = f * sh[stride - 1];
   }
-  const bool moving = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.moves(); });
-  for (int i = 0; i < n; ++i)
-    if (all || moving || (flag[i] & kUsed)) traceFarField(s, i);
 }
 
 void RadiationNetwork::setScene(const Comm& comm, const ContactForces& contacts, double time) {
@@ -236,16 +260,17 @@ void RadiationNetwork::setScene(const Comm& comm, const ContactForces& contacts,
   scene_.rays = set_.rays;
 }
 
-void RadiationNetwork::traceFarField(const ParticleStore& s, int i) {
+void RadiationNetwork::traceFarField(ParticleStore& s, int i) {
   const std::size_t iu = static_cast<std::size_t>(i), stride = farStride_, ns = stride - 1;
-  double* G = farG_.data() + stride * iu;
-  std::fill_n(G, stride, 0.0);
-  const double f = std::max(0.0, 1 - used_[iu]);
-  farWalls_[iu] = 0;
-  fEnv_[iu] = 0;
-  if (f == 0) return;
   const double* ref = s.col<double>(fRef_);
-  const double base = kStefanBoltzmann * set_.emissivity[static_cast<std::size_t>(s.material()[i])] * area_[iu] * f;
+  double* sh = s.col<double>(fFar_) + kFarSlots * iu;
+  double* q = s.col<double>(fFarRef_) + kFarRefSlots * iu;
+  const double f = std::max(0.0, 1 - used_[iu]);
+  const Vec3 x = refPosition(ref, i);
+  q[0] = x[0], q[1] = x[1], q[2] = x[2], q[3] = refRadius(ref, i), q[4] = f;
+  q[5] = static_cast<double>(stride), q[6] = free_ ? free_->level : 0.0;
+  std::fill_n(sh, kFarSlots, 0.0);
+  if (f == 0) return;  // nothing beyond the neighbours
   sharesBuf_.assign(stride, 0.0);
   int free = 0;
   if (ns > 0 && set_.rays > 0) {
@@ -262,10 +287,7 @@ void RadiationNetwork::traceFarField(const ParticleStore& s, int i) {
                      set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_, farWork_);
   }
   if (free == 0) sharesBuf_[ns] = 1;  // nothing to see, or no free direction: all leaves
-  for (std::size_t k = 0; k < stride; ++k) G[k] = base * sharesBuf_[k];
-  for (std::size_t k = 0; k < ns; ++k)
-    if (scene_.surfaces[k].sink) farWalls_[iu] += f * sharesBuf_[k];
-  fEnv_[iu] = f * sharesBuf_[ns];
+  std::copy_n(sharesBuf_.begin(), stride, sh);
 }
 
 ViewShares RadiationNetwork::viewShares(int i) const {
@@ -316,15 +338,16 @@ void RadiationNetwork::heatRates(const ParticleStore& s, const double* T, double
   for (int i = 0; i < n; ++i) {
     const std::size_t iu = static_cast<std::size_t>(i);
     const double di = dryOf(i), Ti4 = t4_[iu];
-    const double* G = farG_.data() + stride * iu;
+    const double* sh = s.col<double>(fFar_) + kFarSlots * iu;
+    const double base = farBase_[iu] * di;
     double out = 0;
     for (std::size_t k = 0; k < ns; ++k) {
-      if (G[k] == 0) continue;
-      const double Gk = G[k] * di;
+      if (sh[k] == 0) continue;
+      const double Gk = base * sh[k];
       out += Gk * (Ti4 - sinkT4_[k]);
       if (g) g[i] += 4 * Gk * cube(std::max(T[i], sinkT_[k]));
     }
-    const double Ge = G[ns] * di, toEnv = Ge * (Ti4 - env4_);
+    const double Ge = base * sh[ns], toEnv = Ge * (Ti4 - env4_);
     out += toEnv;
     if (lostEnv) lostEnv[i] = toEnv;
     if (g) g[i] += 4 * Ge * cube(std::max(T[i], set_.surroundings));

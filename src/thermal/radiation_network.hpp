@@ -67,7 +67,17 @@ class RadiationNetwork {
   static constexpr double kRefresh = 0.01;
   // scaleField: 1 double (sent to ghosts here); refField: 4 doubles, x_ref and r_ref, with
   // kBorder | kMigrate | kCheckpoint (their zero start forces a refresh).
-  RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField);
+  // farField: kFarSlots doubles, each particle's shares from its last trace (surfaces, then
+  // the surroundings); farRefField: kFarRefSlots doubles, what it was traced with (x, r, the
+  // far fraction f, the surface count + 1, the bath's level); both kMigrate | kCheckpoint
+  // (their zero start forces a trace).
+  static constexpr std::size_t kFarSlots = 16, kFarRefSlots = 7;
+  // A particle's far field is traced again when it has moved, or its radius changed, by more
+  // than kFarRefresh of its radius since its last trace, or its far fraction by more than
+  // kFarFractionRefresh.
+  static constexpr double kFarRefresh = 0.25, kFarFractionRefresh = 0.05;
+  RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField, FieldId farField,
+                   FieldId farRefField);
   const RadiationSettings& settings() const { return set_; }
   // How far beyond contact the list must reach for the pairs (m), rmax the largest radius.
   double listReach(double rmax) const;
@@ -107,7 +117,7 @@ class RadiationNetwork {
   };
   void rebuildPairs(const ParticleStore& s, const NeighborList& list);
   void setScene(const Comm& comm, const ContactForces& contacts, double time);
-  void traceFarField(const ParticleStore& s, int i);
+  void traceFarField(ParticleStore& s, int i);
   std::size_t refreshReferences(ParticleStore& s, Comm& comm);
   double pairArea(const ParticleStore& s, std::size_t k) const;
   double sumPairFractions(int i, const double* perPair) const;
@@ -115,7 +125,7 @@ class RadiationNetwork {
   void linkRates(const double* T, double* q, double* g) const;
 
   RadiationSettings set_;
-  FieldId fScale_, fRef_;
+  FieldId fScale_, fRef_, fFar_, fFarRef_;
   ViewFactorTable table_;
   bool pairsStale_ = true;
   // The list's contact and far pairs merged in canonical order, each particle's pairs in
@@ -129,11 +139,11 @@ class RadiationNetwork {
   std::vector<double> pairF_, used_;         // per local: unscaled pair fractions, scaled fractions
   std::vector<double> viewSum_;              // per owned: unscaled fractions with the walls'
   std::vector<Link> links_;                  // per pair
-  std::optional<FreeSurface> free_, freeSeen_;  // this build's, and the one the far field was traced with
+  std::optional<FreeSurface> free_;          // this build's bath surface, if any
   FarScene scene_;                           // the surfaces rays meet, the domain
   std::vector<double> sinkT_, sinkT4_;       // per surface (0: refractory)
   std::size_t farStride_ = 0;                // surfaces + 1
-  std::vector<double> farG_;                 // per owned x farStride_: sigma eps A f B (W/K^4), surroundings last
+  std::vector<double> farBase_;              // per owned: sigma eps A f (W/K^4); times a share, a G
   std::vector<double> farWalls_;             // per owned: f sum_w B_iw (the walls' share)
   std::vector<NearSphere> nearBuf_;
   std::vector<double> sharesBuf_;
