@@ -31,6 +31,7 @@ struct EnableHeatTransfer {
   double maxRelativeRadius = 4;                  // pairs with centre distance <= this x mean radius
   std::optional<double> surroundingsTemperature; // default: initial_particle_temperature
   int radiationRays = 64;                        // far-field directions per particle (0: none)
+  double radiationFarTolerance = 0.02;           // when a particle's far field is traced again
   bool refractoryWalls = false;                  // walls without a temperature reflect (else transparent)
   // Steps over which the radiative rates are held (thermal/radiation_interval.hpp); unset:
   // chosen from the radiative time scale at the first run.

@@ -29,6 +29,7 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
           {"surroundings_temperature", 1, "a temperature >= 0 (K)"},
           {"radiation_interval", 1, "an integer in [1, 1000000] (steps)"},
           {"radiation_rays", 1, "an integer in [0, 1000000] (directions per particle)"},
+          {"radiation_far_tolerance", 1, "a number in [0, 1] (relative motion before a new trace)"},
           {"refractory_walls", 1, "yes|no"}});
   cmd::EnableHeatTransfer h;
   h.loc = a.cmdLoc();
@@ -93,7 +94,7 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
   if (auto y = a.yesNo("enable_radiation")) h.radiation = *y;
   if (!h.radiation) {
     for (const char* k : {"emissivity", "max_relative_radius", "surroundings_temperature", "radiation_interval",
-                          "radiation_rays", "refractory_walls"})
+                          "radiation_rays", "radiation_far_tolerance", "refractory_walls"})
       a.notApplicable(k, "enable_radiation no", "add 'enable_radiation yes' to radiate");
   } else {
     h.emissivity = a.number("emissivity", Range{0, 1, false, false, "in [0, 1]", {}});
@@ -105,6 +106,7 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
       h.radiationIntervalLoc = a.at(*a.value("radiation_interval"));
     }
     if (auto k = a.integer("radiation_rays", 0, 1'000'000)) h.radiationRays = static_cast<int>(*k);
+    if (auto t = a.number("radiation_far_tolerance", Range{0, 1, false, false, "in [0, 1]", {}})) h.radiationFarTolerance = *t;
     if (auto y = a.yesNo("refractory_walls")) h.refractoryWalls = *y;
   }
   if (!c.heat) c.heat = h.loc;

@@ -122,14 +122,16 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
     blocked[k] = g.hitSurface < 0 && coneDist[k] < kInf && (g.t >= coneDist[k] || periodicExit);
   }
   int free = 0;
+  work.nearest = kInf;
   for (std::size_t k = 0; k < nr; ++k) {
     if (blocked[k]) continue;  // the near field's direction
     ++free;
+    work.nearest = std::min(work.nearest, seg[k].t);
     Vec3 o = x, d = turn * work.lattice[k];
     double w = 1;
     int wraps = 0;
     FarSegment g = seg[k];
-    for (int bounce = 0; bounce <= kMaxBounces && w >= kMinWeight;) {
+    for (int bounce = 0; bounce <= kMaxBounces && w > 0;) {
       if (g.self) {
         w *= 1 - eps;  // what the particle absorbs of its own light exchanges nothing
         o = o + g.t * d;
@@ -153,6 +155,8 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
         d = cosineDirection(g.hit.n, rng);
         ++bounce;
       }
+      if (w < kRouletteWeight) w = rng.uniform() * kRouletteWeight < w ? kRouletteWeight : 0.0;
+      if (w == 0) break;
       g = segment(o, d, false);
     }
   }

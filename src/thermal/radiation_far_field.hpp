@@ -20,8 +20,10 @@
 // absorbs eps_i of what returns and reflects the rest; near neighbours are transparent to
 // reflected light (their share of it goes to what lies behind them). A ray leaves through a
 // fixed boundary of the simulation domain to the surroundings and re-enters through a
-// periodic one. After kMaxBounces reflections, or once its weight is below kMinWeight, what a
-// ray still carries returns to the particle (exchanges nothing).
+// periodic one. A ray whose weight fell below kRouletteWeight goes on with the probability
+// weight / kRouletteWeight at that weight, else ends (Russian roulette: the expected shares
+// are unchanged, and a ray in a grey cavity ends after a few reflections instead of tens);
+// after kMaxBounces reflections what it still carries returns to the particle.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -58,7 +60,7 @@ struct NearSphere {
 };
 
 inline constexpr int kMaxBounces = 100;
-inline constexpr double kMinWeight = 1e-7;
+inline constexpr double kRouletteWeight = 0.05;
 inline constexpr int kMaxWraps = 64;  // periodic re-entries of one ray before it counts as gone
 
 // What a ray o + t d meets first: a surface (hitSurface >= 0, at t), the particle itself
@@ -76,6 +78,7 @@ struct FarWork {
   std::vector<double> reach;
   std::vector<unsigned char> blocked;
   std::vector<FarSegment> seg;
+  double nearest = 0;  // out: the shortest free first segment (to a surface or the boundary)
 };
 
 // The exchange factors of a sphere (x, r, emissivity eps) against `scene`, given its near

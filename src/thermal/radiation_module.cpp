@@ -47,7 +47,7 @@ RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::
     : cfg_(cfg),
       network_({emissivities(cfg, materials), cfg.maxRelativeRadius,
                 cfg.surroundingsTemperature.value_or(cfg.initialParticleTemperature), cfg.radiationRays,
-                cfg.refractoryWalls},
+                cfg.radiationFarTolerance, cfg.refractoryWalls},
                addScaleField(store), addReferenceField(store),
                store.addField({"radiation_far_shares", FieldType::Double, RadiationNetwork::kFarSlots, kMigrate | kCheckpoint}),
                store.addField({"radiation_far_reference", FieldType::Double, RadiationNetwork::kFarRefSlots,

@@ -197,19 +197,22 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
   farWalls_.resize(static_cast<std::size_t>(n));
   fEnv_.resize(static_cast<std::size_t>(n));
   // A particle is traced again when surfaces move, or its own trace is stale: the surfaces
-  // changed (their count, the bath's level), it moved or its radius or far fraction changed
-  // beyond kFarRefresh, or it had no far field and has one now. The rule reads only the
+  // changed (their count, the bath's level), it moved, its radius or its far fraction
+  // changed beyond the tolerance (RadiationSettings::farTolerance), or it had no far field
+  // (all taken by neighbours, or under the liquid) and has one now. The rule reads only the
   // particle's own fields: the same on any rank count and after a restart.
   const bool all = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.moves(); });
   const double level = free_ ? free_->level : 0.0;
   const double* farRef = s.col<double>(fFarRef_);
   for (int i = 0; i < n; ++i) {
     const std::size_t iu = static_cast<std::size_t>(i);
-    const double f = std::max(0.0, 1 - used_[iu]), r = refRadius(ref, i), tol = kFarRefresh * r;
+    const double f = std::max(0.0, 1 - used_[iu]), r = refRadius(ref, i);
     const double* q = farRef + kFarRefSlots * iu;
+    const double T = set_.farTolerance, tol = T * std::max(r, q[7]), fe = farFraction(i, f);
     const bool stale = all || q[3] == 0 || q[5] != static_cast<double>(stride) || q[6] != level ||
-                       (refPosition(ref, i) - Vec3(q[0], q[1], q[2])).squaredNorm() > tol * tol || std::abs(r - q[3]) > tol ||
-                       std::abs(f - q[4]) > kFarFractionRefresh || (q[4] == 0) != (f == 0);
+                       (refPosition(ref, i) - Vec3(q[0], q[1], q[2])).squaredNorm() > tol * tol ||
+                       std::abs(r - q[3]) > T * r || std::abs(fe - q[4]) > T ||
+                       (q[4] == 0) != (fe == 0);
     if (stale) traceFarField(s, i);
     // This step's fraction times the shares of the last trace.
     const double* sh = s.col<double>(fFar_) + kFarSlots * iu;
@@ -265,12 +268,12 @@ void RadiationNetwork::traceFarField(ParticleStore& s, int i) {
   const double* ref = s.col<double>(fRef_);
   double* sh = s.col<double>(fFar_) + kFarSlots * iu;
   double* q = s.col<double>(fFarRef_) + kFarRefSlots * iu;
-  const double f = std::max(0.0, 1 - used_[iu]);
+  const double f = farFraction(i, std::max(0.0, 1 - used_[iu]));
   const Vec3 x = refPosition(ref, i);
   q[0] = x[0], q[1] = x[1], q[2] = x[2], q[3] = refRadius(ref, i), q[4] = f;
-  q[5] = static_cast<double>(stride), q[6] = free_ ? free_->level : 0.0;
+  q[5] = static_cast<double>(stride), q[6] = free_ ? free_->level : 0.0, q[7] = 0;
   std::fill_n(sh, kFarSlots, 0.0);
-  if (f == 0) return;  // nothing beyond the neighbours
+  if (f == 0) return;  // nothing beyond the neighbours, or all under the liquid
   sharesBuf_.assign(stride, 0.0);
   int free = 0;
   if (ns > 0 && set_.rays > 0) {
@@ -287,6 +290,7 @@ void RadiationNetwork::traceFarField(ParticleStore& s, int i) {
                      set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_, farWork_);
   }
   if (free == 0) sharesBuf_[ns] = 1;  // nothing to see, or no free direction: all leaves
+  if (free > 0 && std::isfinite(farWork_.nearest)) q[7] = farWork_.nearest;
   std::copy_n(sharesBuf_.begin(), stride, sh);
 }
 

@@ -52,6 +52,7 @@ struct RadiationSettings {
   double maxRelativeRadius = 4;    // pairs: centre distance <= this x (ra + rb) / 2
   double surroundings = 0;         // T_env, K
   int rays = 64;                   // far-field directions per particle (0: the far field is the surroundings)
+  double farTolerance = 0.02;      // a far field is traced again past this relative change
   bool refractoryWalls = false;    // walls without a temperature reflect everything (else transparent)
 };
 
@@ -69,13 +70,13 @@ class RadiationNetwork {
   // kBorder | kMigrate | kCheckpoint (their zero start forces a refresh).
   // farField: kFarSlots doubles, each particle's shares from its last trace (surfaces, then
   // the surroundings); farRefField: kFarRefSlots doubles, what it was traced with (x, r, the
-  // far fraction f, the surface count + 1, the bath's level); both kMigrate | kCheckpoint
-  // (their zero start forces a trace).
-  static constexpr std::size_t kFarSlots = 16, kFarRefSlots = 7;
-  // A particle's far field is traced again when it has moved, or its radius changed, by more
-  // than kFarRefresh of its radius since its last trace, or its far fraction by more than
-  // kFarFractionRefresh.
-  static constexpr double kFarRefresh = 0.25, kFarFractionRefresh = 0.05;
+  // far fraction f, 0 under the liquid; the surface count + 1, the bath's level, the nearest
+  // surface or boundary it saw); both kMigrate | kCheckpoint (their zero start forces a trace).
+  static constexpr std::size_t kFarSlots = 16, kFarRefSlots = 8;
+  // A particle's far field is traced again when, by more than the settings' farTolerance T,
+  // it moved relative to D (the distance from its centre to the nearest surface or boundary
+  // its rays met, at least its radius: a share changes by about 2 T of itself), its radius
+  // changed relative to itself, or its far fraction changed.
   RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField, FieldId farField,
                    FieldId farRefField);
   const RadiationSettings& settings() const { return set_; }
@@ -121,6 +122,8 @@ class RadiationNetwork {
   std::size_t refreshReferences(ParticleStore& s, Comm& comm);
   double pairArea(const ParticleStore& s, std::size_t k) const;
   double sumPairFractions(int i, const double* perPair) const;
+  // The far fraction f a trace sees: 0 for a particle wholly under the liquid.
+  double farFraction(int i, double f) const { return dry_ && dry_[i] == 0 ? 0.0 : f; }
   template <bool kWithConductance, bool kDry>
   void linkRates(const double* T, double* q, double* g) const;
 

@@ -246,6 +246,14 @@ TEST(Radiation, RefusesWhatItCannotDo) {
   testsupport::expectRefused(head("enable_heat_transfer initial_particle_temperature 500 emissivity 0.5") +
                                  "simulation_timestep 1e-3\nsimulate time_steps 1\n",
                              {"test.in:5:55", "does not apply", "enable_radiation yes"});
+  // A far-field tolerance outside [0, 1], and far-field keywords without radiation.
+  const std::string loose = "enable_heat_transfer initial_particle_temperature 500 enable_radiation yes radiation_far_tolerance 2";
+  testsupport::expectRefused(head(loose) + "simulation_timestep 1e-3\nsimulate time_steps 1\n",
+                             {fmt("test.in:5:%d", static_cast<int>(loose.find(" 2")) + 2).c_str(), "radiation_far_tolerance",
+                              "in [0, 1]"});
+  testsupport::expectRefused(head("enable_heat_transfer initial_particle_temperature 500 radiation_far_tolerance 0.1") +
+                                 "simulation_timestep 1e-3\nsimulate time_steps 1\n",
+                             {"test.in:5:55", "does not apply", "enable_radiation yes"});
 }
 
 // The shell model takes radiation as a surface flux into its outer cell. The surface

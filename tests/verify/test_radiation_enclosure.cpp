@@ -240,6 +240,54 @@ TEST(RadiationEnclosure, FinitePlateTakesItsViewFactorAtAnyDistance) {
   }
 }
 
+// The same plate, the sphere flying towards it from h = 4 a to 0.5 a in 0.1 s (its
+// temperature rises by 2 K, which changes T^4 - Tw^4 by 0.03 %): the heat the plate gives,
+// Q = eps sigma A (Tw^4 - T0^4) int F(h(t)) dt (Simpson), must be followed by the traces
+// the sphere's motion calls for. With radiation_far_tolerance 0.002 each trace lags by at
+// most 0.2 % of the distance, within 1 % (the rays' error below 0.3 %, the step's offset
+// of v dt / 2 below 0.1 % of F); the default 0.02 lags by 2 % of it, so F by up to 4 %, and
+// it must stay within 3 %; a tolerance of 1 (traced about once per distance travelled) must
+// be more than 3 % off, or the check cannot tell a held trace from a fresh one.
+TEST(RadiationEnclosure, AFlyingSphereIsTracedAgainAsItNearsThePlate) {
+  testsupport::TempDir dir;
+  const double a = 0.01, T0 = 400, Tw = 1200, t = 0.1, h0 = 4 * a, h1 = 0.5 * a, v = (h0 - h1) / t;
+  const std::string stl = dir.path() + "/plate.stl";
+  {
+    std::ofstream f(stl);
+    f << fmt("solid p\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
+             "  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
+             "  endloop\n endfacet\nendsolid p\n",
+             -a, -a, a, -a, a, a, -a, -a, a, a, -a, a);
+  }
+  auto F = [&](double h) { return std::atan(a * a / (h * std::sqrt(2 * a * a + h * h))) / kPi; };
+  double intF = 0;
+  const int m = 4000;
+  for (int k = 0; k <= m; ++k) {
+    const double w = (k == 0 || k == m) ? 1 : (k % 2 ? 4 : 2);
+    intF += w * F(h0 - v * t * k / m);
+  }
+  intF *= t / m / 3;
+  const double want = kEps * kStefanBoltzmann * kArea * (std::pow(Tw, 4) - std::pow(T0, 4)) * intF;
+  for (const double tol : {0.002, 0.02, 1.0}) {
+    const std::string deck =
+        head(-0.1, 0.1, 1.0,
+             fmt("400 enable_radiation yes surroundings_temperature 400 radiation_rays 16384 radiation_interval 1 "
+                 "radiation_far_tolerance %g",
+                 tol)) +
+        fmt("mesh id hot file %s material brick temperature %g\n", stl.c_str(), Tw) +
+        fmt("create_particle template p position (0,0,%g) velocity (0,0,%g)\n", h0, -v) +
+        fmt("simulation_timestep 2e-5\nsimulate time %g\n", t);
+    auto sim = testsupport::runDeck(deck);
+    const HeatBooks b = sim->heatBooks();
+    const double got = -(b.radiated - b.radiatedSurroundings - b.radiatedPairs);
+    std::printf("sphere flying from h = 4 a to 0.5 a, radiation_far_tolerance %g: Q %.6e J vs %.6e J (%+.2e)\n", tol,
+                got, want, got / want - 1);
+    if (tol < 0.01) EXPECT_NEAR(got, want, 0.01 * want);
+    else if (tol < 0.1) EXPECT_NEAR(got, want, 0.03 * want);
+    else EXPECT_GT(std::abs(got / want - 1), 0.03);
+  }
+}
+
 // Refractory walls (refractory_walls yes): a box whose floor alone is held at Tw (black) and
 // whose five other walls have no temperature. They send back all they receive, so all the
 // sphere emits ends in the floor (or returns to it): it heats as in a black enclosure at
