@@ -36,6 +36,8 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
   if constexpr (!kThermal)
     c.error(h.loc, "this meltdem was built without the thermal module (MELTDEM_THERMAL=OFF)",
             "rebuild with cmake -DMELTDEM_THERMAL=ON (the default), or remove enable_heat_transfer");
+  // The module reads every material's thermal properties when it is built.
+  needBefore(c, a, c.materials, "materials", "materials {NAME,...}");
   a.require("initial_particle_temperature");
   const auto t0 = a.number("initial_particle_temperature", positive());
   if (t0) h.initialParticleTemperature = *t0;

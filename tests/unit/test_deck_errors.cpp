@@ -253,6 +253,16 @@ TEST(DeckErrors, MaterialsNeededFirstReportedOnce) {
   expectWords(ds[0], {"needs a materials command before it"});
 }
 
+// Heat transfer reads the materials' thermal properties when it starts: before any
+// materials command it once crashed on the first inserted particle.
+TEST(DeckErrors, HeatTransferNeedsTheMaterialsFirst) {
+  const auto ds = errorsOf("simulation_domain low (0,0,0) high (1,1,1)\n"
+                           "enable_heat_transfer initial_particle_temperature 300\n");
+  ASSERT_EQ(ds.size(), 1u) << all(ds);
+  EXPECT_EQ(ds[0].loc.str(), "deck.in:2:1");
+  expectWords(ds[0], {"'enable_heat_transfer' needs a materials command before it"});
+}
+
 TEST(DeckErrors, SetupCannotChangeAfterSimulate) {
   expectOne(kPre + "simulate time 1\nboundary_conditions x fixed y fixed z fixed\n", "deck.in:6:1",
             {"cannot change boundary_conditions after the simulation started", "deck.in:5:1"});
