@@ -11,22 +11,19 @@ namespace {
 const Vec3& vertex(const TriangleMesh& m, int t, int k) {
   return m.vertices[static_cast<std::size_t>(m.triangles[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)])];
 }
-// Where the ray enters the box [lo, hi], or +inf when it misses it within (tMin, tMax).
+// Where the ray enters the box [lo, hi], or +inf when it misses it within (tMin, tMax). inv
+// holds 1/d, a huge finite number of d's sign where d is 0 (so no 0 x inf makes a NaN).
 double entry(const Vec3& lo, const Vec3& hi, const Vec3& o, const Vec3& inv, double tMin, double tMax) {
   double t0 = tMin, t1 = tMax;
   for (int k = 0; k < 3; ++k) {
-    double a = (lo[k] - o[k]) * inv[k], b = (hi[k] - o[k]) * inv[k];
-    if (std::isnan(a) || std::isnan(b)) {  // parallel to the slab and on its boundary
-      if (o[k] < lo[k] || o[k] > hi[k]) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
+    const double a = (lo[k] - o[k]) * inv[k], b = (hi[k] - o[k]) * inv[k];
+    t0 = std::max(t0, std::min(a, b));
+    t1 = std::min(t1, std::max(a, b));
   }
-  return t0;
+  return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
 }
+
+double inverse(double d) { return d != 0 ? 1 / d : std::copysign(1e300, d); }
 }  // namespace
 
 RayBvh::RayBvh(const TriangleMesh& mesh) {
@@ -85,7 +82,7 @@ RayBvh::RayBvh(const TriangleMesh& mesh) {
 bool RayBvh::nearest(const TriangleMesh& mesh, const Vec3& o, const Vec3& d, double tMin, double tMax,
                      RayHit& hit) const {
   if (nodes_.empty()) return false;
-  const Vec3 inv(1 / d[0], 1 / d[1], 1 / d[2]);
+  const Vec3 inv(inverse(d[0]), inverse(d[1]), inverse(d[2]));
   double best = tMax;
   int bestTri = -1;
   RayHit h;

@@ -20,7 +20,8 @@ Vec3 randomUnit(Rng& rng) {
 }
 }  // namespace
 
-// 3,000 random triangles in a unit cube and 5,000 random rays: the tree finds the same
+// 3,000 random triangles in a unit cube and 5,000 random rays (a fifth of them along an
+// axis, a fifth with one zero component: the slab test's 1/0 cases): the tree finds the same
 // triangle distance as testing every triangle (exactly: both call the same triangle test on
 // the same ray; ties broken the same way), hit or miss.
 TEST(RayBvh, NearestHitIsTheBruteForceOne) {
@@ -35,7 +36,14 @@ TEST(RayBvh, NearestHitIsTheBruteForceOne) {
   const RayBvh bvh(m);
   int hits = 0;
   for (int q = 0; q < 5000; ++q) {
-    const Vec3 o(rng.uniform(-0.2, 1.2), rng.uniform(-0.2, 1.2), rng.uniform(-0.2, 1.2)), d = randomUnit(rng);
+    const Vec3 o(rng.uniform(-0.2, 1.2), rng.uniform(-0.2, 1.2), rng.uniform(-0.2, 1.2));
+    Vec3 d = randomUnit(rng);
+    const int axis = q % 3;
+    if (q % 5 == 1) d = Vec3::Unit(axis) * (q % 2 ? 1.0 : -1.0);
+    if (q % 5 == 2) {
+      d[axis] = 0;
+      d.normalize();
+    }
     const double tMax = q % 3 == 0 ? 0.3 : std::numeric_limits<double>::infinity();
     double best = tMax;
     bool any = false;
