@@ -19,9 +19,9 @@ from paraview.simple import (Clip, ColorBy, Cylinder, GetActiveViewOrCreate, Get
                              Glyph, Render, SaveScreenshot, Show, Text, Transform, Xdmf3ReaderS)
 
 
-def nearest_at_or_before(times, t):
-    earlier = [x for x in times if x <= t * (1 + 1e-12)]
-    return earlier[-1] if earlier else times[0]
+def nearest(times, t):
+    """The dump time nearest t: dumps fall on the first step at or after each interval."""
+    return min(times, key=lambda x: abs(x - t))
 
 
 def level_at(thermo, t):
@@ -49,7 +49,7 @@ def main():
     dumps = os.path.join(a.out, "dumps")
     parts = Xdmf3ReaderS(FileName=[os.path.join(dumps, "particles.xdmf")])
     times = list(parts.TimestepValues) if parts.TimestepValues else [0.0]
-    t = nearest_at_or_before(times, a.time)
+    t = nearest(times, a.time)
     view = GetActiveViewOrCreate("RenderView")
     view.ViewSize = a.size
     view.ViewTime = t
