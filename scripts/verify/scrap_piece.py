@@ -18,14 +18,15 @@ Measured from each run's log (interval t_gone / 8000):
   shell_max  the largest frozen mass, solidified - molten (kg), and t_smax its time
   t_back     the time the mass is back to M0 (the shell remelted)
   t50        half of M0 melted
-  t_gone     the time the piece is gone: the radius from the mass, extrapolated linearly to 0
-             from the last two rows above 2 minimum_radius (the front moves at a steady
-             speed at the end; the reference extrapolates its last 0.1 % of the radius the
-             same way)
+  t_gone     the time the piece is gone: summary.json's melt_out_time (below minimum_radius
+             the remnant melts on out of the contacts until its mass is gone; the reference
+             extrapolates its last 0.1 % of the radius at the front's steady end speed)
 Runs: shells 2, 5, 10, 20, 40, 80 at dt0 = t_smax / 4000; the time step dt0 x 8 .. dt0 / 4 at
 80 shells. Writes OUT/scrap_piece.csv, OUT/scrap_piece.png (error against wall time),
-OUT/scrap_piece.md; exit 1 when a band fails (3 % at 5 shells, 0.5 % at 20, on shell_max,
-t_back, t50 and t_gone; the books of every run closed to 1e-10).
+OUT/scrap_piece.md; exit 1 when a band fails (3 % at 5 shells, 1 % at 10, 0.5 % at 20, on
+shell_max, t_back, t50 and t_gone; the books of every run closed to 1e-10). The threshold:
+10 shells at minimum_radius 5 mm (the ladle scene's) and 0.5 mm, each within the 1 % band,
+and t_gone of the two within 0.5 % of each other (in --quick too).
 """
 import argparse
 import csv
@@ -98,9 +99,9 @@ def crossing(t, y, level):
     return t[j - 1] + (level - y[j - 1]) * (t[j] - t[j - 1]) / (y[j] - y[j - 1])
 
 
-def measure(binary, n, dt, r, folder):
+def measure(binary, n, dt, r, folder, rmin=RMIN):
     log = r["t_gone"] / 8000
-    text = DECK.format(n=n, rmin=RMIN, dt=dt, log=log, t2=1.01 * r["t_gone"])
+    text = DECK.format(n=n, rmin=rmin, dt=dt, log=log, t2=1.2 * r["t_gone"])
     run = meltrun.run_deck(binary, text, folder)
     t = run.column("time")
     lost = (run.column("id_heat.molten_mass") + run.column("id_heat.removed_mass") - run.column("id_heat.solidified_mass")) / M0
@@ -112,11 +113,9 @@ def measure(binary, n, dt, r, folder):
         den = y0 - 2 * y1 + y2
         if den > 0:
             tsm = t[jmax] + 0.5 * (y0 - y2) / den * (t[jmax + 1] - t[jmax])
-    s = R0 * np.cbrt(np.clip(1.0 - lost, 0.0, None))
-    alive = np.nonzero((run.column("particles") > 0) & (s > 2 * RMIN))[0]
-    k = alive[-1]
-    gone = t[k] + s[k] * (t[k] - t[k - 1]) / (s[k - 1] - s[k]) if s[k - 1] > s[k] else math.nan
-    row = dict(shells=n, dt=dt, wall_s=run.wall_s, steps=run.costs()["steps"],
+    gone = run.summary.get("melt_out_time")  # null: not melted out by the end (a coarse grid)
+    gone = math.nan if gone is None else float(gone)
+    row = dict(shells=n, dt=dt, rmin=rmin, wall_s=run.wall_s, steps=run.costs()["steps"],
                shell_max=-lost[jmax] * M0, t_smax=tsm, t_back=crossing(t[jmax:], lost[jmax:], 0.0),
                t50=crossing(t, lost, 0.5), t_gone=gone,
                mass_error=float(np.nanmax(np.abs(run.column("id_heat.mass_error")))),
@@ -182,25 +181,40 @@ def main():
 
     print(head)
     shell_rows = []
-    for n in ((5, 20) if a.quick else (2, 5, 10, 20, 40, 80)):
+    for n in ((5, 10, 20) if a.quick else (2, 5, 10, 20, 40, 80)):
         x = measure(a.binary, n, dt0, r, os.path.join(a.out, f"n{n}"))
         shell_rows.append(x)
         show(x)
-        # Bands: 3 % at 5 shells and 0.5 % at 20 (measured at most 2.1 % and 0.33 %: first
-        # order in the shell width, see the report), on all but t_smax, the time of a flat
-        # maximum (a 1e-3 change of the shell mass moves it by several per cent).
-        band = {5: 0.03, 20: 0.005}.get(n)
+        # Bands: 3 % at 5 shells, 1 % at 10 and 0.5 % at 20 (first order in the shell width,
+        # see the report), on all but t_smax, the time of a flat maximum (a 1e-3 change of the
+        # shell mass moves it by several per cent).
+        band = {5: 0.03, 10: 0.01, 20: 0.005}.get(n)
         if band:
             for k in ("shell_max", "t_back", "t50", "t_gone"):
                 if not abs(x["err_" + k]) <= band:
                     broken.append(f"{n} shells: {k} error {x['err_' + k]:+.2e} > {band:g}")
+    # The threshold: a remnant below minimum_radius leaves the contacts and melts on, so the
+    # answer must not depend on it: the scene's 5 mm and a tenth of it, at 10 shells.
+    thr_rows = []
+    for rmin in (5e-3, 5e-4):
+        x = measure(a.binary, 10, dt0, r, os.path.join(a.out, f"n10_rmin{rmin:g}"), rmin)
+        thr_rows.append(x)
+        print(f"minimum_radius {rmin:g} m:", end="")
+        show(x)
+        for k in ("shell_max", "t_back", "t50", "t_gone"):
+            if not abs(x["err_" + k]) <= 0.01:
+                broken.append(f"10 shells, minimum_radius {rmin:g}: {k} error {x['err_' + k]:+.2e} > 0.01")
+    dep = thr_rows[0]["t_gone"] / thr_rows[1]["t_gone"] - 1
+    print(f"t_gone at minimum_radius 5 mm against 0.5 mm: {dep:+.2e} (band 5e-3)")
+    if not abs(dep) <= 5e-3:
+        broken.append(f"t_gone depends on minimum_radius: {dep:+.2e} > 5e-3")
     dt_rows = []
     if not a.quick:
         for f in (8, 4, 2, 1, 0.5, 0.25):
             x = measure(a.binary, 80, dt0 * f, r, os.path.join(a.out, f"n80_dt{f:g}"))
             dt_rows.append(x)
             show(x)
-    rows = shell_rows + [dict(x, study="dt") for x in dt_rows]
+    rows = shell_rows + [dict(x, study="minimum_radius") for x in thr_rows] + [dict(x, study="dt") for x in dt_rows]
     with open(os.path.join(a.out, "scrap_piece.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[-1].keys()) if dt_rows else list(rows[0].keys()), extrasaction="ignore")
         w.writeheader()
@@ -208,10 +222,10 @@ def main():
     with open(os.path.join(a.out, "scrap_piece.md"), "w") as f:
         f.write(f"Reference: shell_max {r['shell_max']:.5g} kg on M0 = {M0:.4g} kg at t_smax {r['t_smax']:.4g} s, "
                 f"t_back {r['t_back']:.5g} s, t50 {r['t50']:.5g} s, t_gone {r['t_gone']:.5g} s.\n\n")
-        f.write("| shells | dt (s) | steps | wall (s) | " + " | ".join(f"{k} err" for k in KEYS) + " |\n")
-        f.write("|---|---|---|---|" + "---|" * len(KEYS) + "\n")
-        for x in shell_rows + dt_rows:
-            f.write(f"| {x['shells']} | {x['dt']:.3g} | {x['steps']} | {x['wall_s']:.2f} | "
+        f.write("| shells | minimum_radius (m) | dt (s) | steps | wall (s) | " + " | ".join(f"{k} err" for k in KEYS) + " |\n")
+        f.write("|---|---|---|---|---|" + "---|" * len(KEYS) + "\n")
+        for x in shell_rows + thr_rows + dt_rows:
+            f.write(f"| {x['shells']} | {x['rmin']:g} | {x['dt']:.3g} | {x['steps']} | {x['wall_s']:.2f} | "
                     + " | ".join(f"{x['err_' + k]:+.2e}" for k in KEYS) + " |\n")
         if not a.quick:
             f.write("\nObserved orders (log of the error ratio over log of the refinement ratio):\n\n")
