@@ -30,12 +30,19 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
   if (opts_.writeFiles && sc_.rank == 0) {
     std::error_code ec;
     std::filesystem::create_directories(opts_.outDir, ec);
-    std::ofstream resolved(std::filesystem::path(opts_.outDir) / "deck.resolved");
-    resolved << deck_.resolvedText;
-    resolved.flush();
-    if (!resolved || ec)
-      failure = "cannot write to the output folder '" + opts_.outDir + "'" + (ec ? " (" + ec.message() + ")" : std::string()) +
-                ": check that it is a folder you can write to (--out)";
+    // The folder is this run's before anything is written into it.
+    const std::string busy = ec ? std::string() : outLock_.acquire(opts_.outDir);
+    if (!busy.empty()) {
+      failure = "the output folder '" + opts_.outDir + "' is in use: " + busy +
+                "; wait for that run to end, or give this one another --out";
+    } else {
+      std::ofstream resolved(std::filesystem::path(opts_.outDir) / "deck.resolved");
+      resolved << deck_.resolvedText;
+      resolved.flush();
+      if (!resolved || ec)
+        failure = "cannot write to the output folder '" + opts_.outDir + "'" + (ec ? " (" + ec.message() + ")" : std::string()) +
+                  ": check that it is a folder you can write to (--out)";
+    }
     // A resume into the run's own folder continues its transcript.
     if (failure.empty() &&
         !Transcript::open((std::filesystem::path(opts_.outDir) / "meltdem.log").string(), opts_.resumeFrom.empty() ? "w" : "a"))

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "deck/deck.hpp"
+#include "files/folder_lock.hpp"
 #include "sim/checkpoint_coordinator.hpp"
 #include "sim/run_guards.hpp"
 #include "sim/scene.hpp"
@@ -107,6 +108,7 @@ class Simulation {
   void checkPulseIntervals() const;
 
   io::Deck deck_;
+  io::FolderLock outLock_;  // rank 0 writing files: --out is this run's until it ends
   std::vector<std::pair<SourceLoc, double>> pulseIntervals_;  // rate insertions: where, insert_every_time
   RunOptions opts_;
   Scene sc_;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -79,4 +80,43 @@ TEST(OutputIntegrity, RotationKeepsTheFilesTheDeckNamed) {
   EXPECT_TRUE(fs::exists(d / "o" / "cp_20.h5"));
   EXPECT_TRUE(fs::exists(d / "o" / "cp_50.h5"));
   EXPECT_FALSE(fs::exists(d / "o" / "cp_40.h5"));
+}
+
+// Two runs into one --out: both exited 0 and one run's outputs vanished under the other's.
+// The second is now refused before it writes anything, naming the run that holds the
+// folder; a run killed with SIGKILL leaves no lock behind (the kernel drops it), so the next
+// run into its folder goes ahead.
+TEST(OutputIntegrity, ASecondRunIntoABusyOutIsRefusedAndAKilledOneFreesIt) {
+  const fs::path d = tempDir("busy");
+  std::ofstream(d / "long.in") << deck("simulate time_steps 100000000\n");
+  std::ofstream(d / "short.in") << deck("simulate time_steps 10\n");
+  // (timeout ends it should the test stop before its kill.)
+  const Result first = meltdem::testsupport::shell("cd " + d.string() + " && (timeout 120 " + meltdem::testsupport::meltdemBinary() +
+                                                   " run long.in --quiet --out o > long.log 2>&1 &)");
+  ASSERT_EQ(first.code, 0) << first.output;
+  // The first run holds the folder once its transcript exists.
+  for (int k = 0; k < 600 && !fs::exists(d / "o" / "meltdem.log"); ++k) ::usleep(50000);
+  ASSERT_TRUE(fs::exists(d / "o" / "meltdem.log"));
+  const std::string resolved = [&] {
+    std::ifstream f(d / "o" / "deck.resolved");
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  }();
+  std::string word, pid;  // the lock file says "pid N on HOST, started ..."
+  std::ifstream(d / "o" / ".meltdem.lock") >> word >> pid;
+  ASSERT_EQ(word, "pid");
+  const Result second = program(d, "run short.in --quiet --out o");
+  EXPECT_EQ(second.code, 2) << second.output;  // as an --out that cannot be written
+  EXPECT_NE(second.output.find("the output folder 'o' is in use"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("pid " + pid), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("give this one another --out"), std::string::npos) << second.output;
+  const std::string after = [&] {
+    std::ifstream f(d / "o" / "deck.resolved");
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  }();
+  EXPECT_EQ(after, resolved) << "the refused run wrote its deck over the running one's";
+  EXPECT_FALSE(fs::exists(d / "o" / "summary.json"));
+  ASSERT_EQ(meltdem::testsupport::shell("kill -KILL " + pid + " && sleep 0.5").code, 0);
+  const Result third = program(d, "run short.in --quiet --out o");
+  EXPECT_EQ(third.code, 0) << third.output;
+  EXPECT_TRUE(fs::exists(d / "o" / "summary.json"));
 }
