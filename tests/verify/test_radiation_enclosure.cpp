@@ -86,6 +86,15 @@ double enclosureT(double epsEff, double Tw, double T0, double t) {
   return T;
 }
 
+// An ASCII STL of the square [-a, a]^2 in the plane z = 0, facing +z: two triangles.
+void writeSquarePlate(const std::string& path, double a) {
+  std::ofstream f(path);
+  f << fmt("solid p\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
+           "  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
+           "  endloop\n endfacet\nendsolid p\n",
+           -a, -a, a, -a, a, a, -a, -a, a, a, -a, a);
+}
+
 // A closed box [-L, L]^3 of six plane walls at Tw made of brick (eps_w); the sphere at x.
 double heatInBox(double ew, double Tw, double Tenv, const std::array<double, 3>& x, double t, int rays) {
   const double L = 0.05;
@@ -218,13 +227,7 @@ TEST(RadiationEnclosure, FinitePlateTakesItsViewFactorAtAnyDistance) {
   testsupport::TempDir dir;
   const double a = 0.01, T0 = 400, Tw = 1200, dt = 1e-3;
   const std::string stl = dir.path() + "/plate.stl";
-  {
-    std::ofstream f(stl);
-    f << fmt("solid p\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
-             "  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
-             "  endloop\n endfacet\nendsolid p\n",
-             -a, -a, a, -a, a, a, -a, -a, a, a, -a, a);
-  }
+  writeSquarePlate(stl, a);
   for (const double hOverA : {0.5, 1.0, 2.0, 4.0}) {
     const double h = hOverA * a;
     // Surroundings at the sphere's temperature: only the plate exchanges heat with it.
@@ -252,13 +255,7 @@ TEST(RadiationEnclosure, AFlyingSphereIsTracedAgainAsItNearsThePlate) {
   testsupport::TempDir dir;
   const double a = 0.01, T0 = 400, Tw = 1200, t = 0.1, h0 = 4 * a, h1 = 0.5 * a, v = (h0 - h1) / t;
   const std::string stl = dir.path() + "/plate.stl";
-  {
-    std::ofstream f(stl);
-    f << fmt("solid p\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
-             "  endloop\n endfacet\n facet normal 0 0 1\n  outer loop\n   vertex %g %g 0\n   vertex %g %g 0\n   vertex %g %g 0\n"
-             "  endloop\n endfacet\nendsolid p\n",
-             -a, -a, a, -a, a, a, -a, -a, a, a, -a, a);
-  }
+  writeSquarePlate(stl, a);
   auto F = [&](double h) { return std::atan(a * a / (h * std::sqrt(2 * a * a + h * h))) / kPi; };
   double intF = 0;
   const int m = 4000;
