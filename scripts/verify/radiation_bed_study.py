@@ -18,8 +18,8 @@ walls (the bed interior), and
     k_eff = Q / (A (|g_lo| + |g_hi|)),   Q = N_source q,  A = 10 d x 10 d,
 
 which holds without symmetry between the halves, as long as no heat leaves between the
-source and the walls: the surroundings' share of the interior beads' view (printed by the
-run, and here reported as `f_env`) is that leak, and what a too short max_relative_radius
+source and the walls: the share of the beads' view that reaches the plates and the
+surroundings past the neighbours (printed by the run, and here reported as `f_env`) is that leak, and what a too short max_relative_radius
 costs.
 Reference: Breitbach and Barthels (Nucl. Technol. 49, 1980, 392-399), the radiation term
 of the Zehner-Schluender model as given in KTA 3102.2 and reviewed by van Antwerpen, du
@@ -183,10 +183,15 @@ def run_case(binary, out, x, R, eps, tw):
     else:
         run = meltrun.run_deck(binary, deck, folder, timeout=3000)
         rows, stdout, steps = run.rows, run.stdout, run.summary.get("steps", 0)
+    # The mean share of the view that leaves the bed: to the plates (walls) and the
+    # surroundings, from the start-up line "radiation: on average the particles' view is
+    # F neighbours, W walls (absorbed there), S surroundings (up to ...), ...".
     f_env = None
     for line in stdout.splitlines():
-        if "surroundings take" in line:
-            f_env = line.split("surroundings take")[1].split("of")[0].strip()
+        if "particles' view is" in line:
+            words = line.split("view is")[1].split(";")[0].split(",")
+            share = {w.split()[1]: float(w.split()[0]) for w in words if len(w.split()) > 1}
+            f_env = f"{share.get('walls', 0.0) + share.get('surroundings', 0.0):.4g}"
     c = meltrun.read_checkpoint(done)
     z = np.asarray(c["x"]).reshape(-1, 3)[:, 2]
     T = np.asarray(c["temperature"])
@@ -242,7 +247,7 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
-    print("\n| R | eps | T (K) | surroundings share (mean) | leak length L (d) | flux reaching 3 d from the walls | "
+    print("\n| R | eps | T (K) | view past the neighbours (mean of all beads) | leak length L (d) | flux reaching 3 d from the walls | "
           "k_sim (W/(m K)) | straight-line k (W/(m K)) | k_BB (W/(m K)) | k_sim / k_BB |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
