@@ -135,7 +135,7 @@ std::string Comm::cutoffMisfit(double cutoff) const {
     if (decomp_.periodic(a) && len < 2 * cutoff) {
       std::ostringstream m;
       m << "the periodic box is " << len << " m long in " << axis << ", less than twice the "
-        << "interaction cutoff (" << cutoff << " m = 2 x largest radius + skin); enlarge the "
+        << "interaction cutoff (" << cutoff << " m); enlarge the "
         << "domain in " << axis << " or use smaller particles";
       return m.str();
     }
@@ -153,6 +153,18 @@ std::string Comm::cutoffMisfit(double cutoff) const {
     }
   }
   return {};
+}
+
+double Comm::cutoffRoom() const {
+  double room = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (decomp_.periodic(a)) room = std::min(room, 0.5 * decomp_.length()[a]);
+    if (decomp_.grid(a) > 1) {
+      const auto& c = decomp_.cuts(a);
+      for (std::size_t k = 0; k + 1 < c.size(); ++k) room = std::min(room, c[k + 1] - c[k]);
+    }
+  }
+  return room;
 }
 
 void Comm::checkCutoff(double cutoff) const {

@@ -68,10 +68,13 @@ class Comm {
   void checkCutoff(double cutoff) const;
   // Whether checkCutoff(cutoff) would pass (the same test, without the error).
   bool fitsCutoff(double cutoff) const { return cutoffMisfit(cutoff).empty(); }
-
- private:
   // Why the decomposition is too fine for a ghost cutoff, with the remedy ("" when it fits).
   std::string cutoffMisfit(double cutoff) const;
+  // The largest ghost cutoff the decomposition holds (half a periodic length, a subdomain's
+  // width along a cut axis; infinity when nothing bounds it).
+  double cutoffRoom() const;
+
+ private:
   struct Swap {
     int axis = 0, dir = 0;
     int sendRank = -1, recvRank = -1;

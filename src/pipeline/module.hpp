@@ -92,6 +92,13 @@ class Module {
   // How far beyond contact + skin the neighbour list must reach for this module's pairs
   // (m, a global value from the largest radius): pairs that interact without touching.
   virtual double listReach(double /*rmax*/) const { return 0; }
+  // For the message when the cutoff with this module's reach does not fit the decomposition:
+  // the deck command that set the reach, and what would make the cutoff at most `room` (m).
+  struct ReachAdvice {
+    SourceLoc at;
+    std::string what, remedy;  // what sets the reach; how to fit (empty: nothing would)
+  };
+  virtual ReachAdvice listReachAdvice(double /*room*/, double /*rmax*/, double /*skin*/) const { return {}; }
   // The kinds of particle this module will add later (none: empty): the default neighbour
   // skin and the time-step checks before step 1 count them, so a run that starts empty and
   // is charged while it goes on gets the skin and the step its particles need.

@@ -47,6 +47,7 @@ void StepLoop::prepareRun(const SourceLoc& loc) {
   checkSkinFits(rmax);
   StepContext ctx = sc_.context();
   for (auto& m : sc_.modules) m->prepareRun(ctx);
+  checkCutoffFits(rmax, loc);
   guards_.checkTimestep();
   thermo_.openColumns();
   checkpoints_.checkOutputs();
@@ -90,6 +91,29 @@ void StepLoop::checkSkinFits(double rmax) const {
                                               fmtG(0.5 * rmax) + " m, is the default)");
     throw InputError(set.domain->loc, what, "enlarge the domain in " + axis + " or use smaller particles");
   }
+}
+
+void StepLoop::checkCutoffFits(double rmax, const SourceLoc& at) const {
+  // The ghost cutoff with the modules' reach (radiation's pairs, R mean radii) against the
+  // decomposition, before step 1 and at the line that set the reach; the first rebuild
+  // would find it too, as a runtime failure without a location.
+  const Module* widest = nullptr;
+  double reach = sc_.skinUsed;
+  for (const auto& m : sc_.modules)
+    if (sc_.skinUsed + m->listReach(rmax) > reach) {
+      reach = sc_.skinUsed + m->listReach(rmax);
+      widest = m.get();
+    }
+  const std::string misfit = sc_.comm->cutoffMisfit(2 * rmax + reach);
+  if (misfit.empty()) return;
+  // The misfit reads "what; how to fit the decomposition".
+  const std::size_t semi = misfit.find("; ");
+  const std::string what = misfit.substr(0, semi), fit = semi == std::string::npos ? std::string() : misfit.substr(semi + 2);
+  const std::string parts = ": 2 x the largest radius " + fmtG(rmax) + " m + the neighbor skin " + fmtG(sc_.skinUsed) + " m";
+  if (!widest) throw InputError(at, what + parts, fit);
+  const Module::ReachAdvice adv = widest->listReachAdvice(sc_.comm->cutoffRoom(), rmax, sc_.skinUsed);
+  throw InputError(adv.at.valid() ? adv.at : at, what + parts + " + " + (adv.what.empty() ? widest->name() + "'s reach" : adv.what),
+                   adv.remedy.empty() ? fit : adv.remedy + "; or " + fit);
 }
 
 void StepLoop::evaluateForces(StepContext& ctx) {

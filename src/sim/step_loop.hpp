@@ -27,6 +27,9 @@ class StepLoop {
   void prepareRun(const SourceLoc& loc);
   // Refuses (InputError at neighbor_skin, or the domain) a cutoff the periodic box cannot hold.
   void checkSkinFits(double rmax) const;
+  // Refuses (InputError at the module's command, else at `at`) a cutoff with the modules'
+  // reach that a subdomain or the periodic box cannot hold.
+  void checkCutoffFits(double rmax, const SourceLoc& at) const;
   // n steps; stopAtStep bounds them (meltdem resume --steps / --until-time).
   void runSteps(std::int64_t n, const std::function<void()>& afterStep);
   // The list is about to become invalid: the modules move per-pair state to the history store.

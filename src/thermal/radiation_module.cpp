@@ -1,7 +1,9 @@
 #include "thermal/radiation_module.hpp"
 
+#include <cmath>
 
 #include "core/errors.hpp"
+#include "core/format.hpp"
 
 namespace meltdem::thermal {
 
@@ -41,6 +43,16 @@ FieldId addHeldField(ParticleStore& store) {
   return store.addField({"radiation_held_rate", FieldType::Double, 3, kMigrate | kCheckpoint});
 }
 }  // namespace
+
+Module::ReachAdvice RadiationModule::listReachAdvice(double room, double rmax, double skin) const {
+  ReachAdvice adv;
+  adv.at = cfg_.loc;
+  adv.what = "radiation's reach " + fmtG(network_.listReach(rmax)) + " m (its pairs to max_relative_radius " +
+             fmtG(cfg_.maxRelativeRadius) + " mean radii)";
+  const double fit = RadiationNetwork::relativeRadiusWithin(room - 2 * rmax - skin, rmax);
+  if (fit >= 2) adv.remedy = "lower max_relative_radius to " + fmtG(std::floor(fit * 100) / 100) + " or less";
+  return adv;
+}
 
 RadiationModule::RadiationModule(const cmd::EnableHeatTransfer& cfg, const std::vector<cmd::MaterialProperties>& materials,
                                  ParticleStore& store, HeatModule& heat, ContactModule&)

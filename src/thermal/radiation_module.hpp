@@ -25,6 +25,7 @@ class RadiationModule final : public Module {
                   ParticleStore& store, HeatModule& heat, ContactModule& contacts);
   std::string name() const override { return "radiation '" + cfg_.id + "'"; }
   double listReach(double rmax) const override { return network_.listReach(rmax); }
+  ReachAdvice listReachAdvice(double room, double rmax, double skin) const override;
   void afterListBuilt(const ParticleStore&, const NeighborList&, const ContactHistoryStore&, double) override {
     network_.listChanged();
   }

@@ -34,6 +34,10 @@ double RadiationNetwork::listReach(double rmax) const {
   return (R - 2) * rmax + (R + 2) * kRefresh * rmax;
 }
 
+double RadiationNetwork::relativeRadiusWithin(double reach, double rmax) {
+  return (reach / rmax + 2 - 2 * kRefresh) / (1 + kRefresh);  // listReach solved for R
+}
+
 namespace {
 constexpr char kRef = 1, kFractions = 2, kUsed = 4;  // what a build must redo for a particle
 }  // namespace

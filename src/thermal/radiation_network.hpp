@@ -82,6 +82,8 @@ class RadiationNetwork {
   const RadiationSettings& settings() const { return set_; }
   // How far beyond contact the list must reach for the pairs (m), rmax the largest radius.
   double listReach(double rmax) const;
+  // The largest max_relative_radius whose listReach(rmax) is at most `reach`.
+  static double relativeRadiusWithin(double reach, double rmax);
 
   // The neighbour list was rebuilt: its pair indices changed.
   void listChanged() { pairsStale_ = true; }

@@ -265,6 +265,44 @@ TEST(Faults, HeatSubCycleCountBeyondAnIntIsRefusedAtTheDeck) {
   EXPECT_NEAR(counts[0] / counts[1], 10.0, 1e-5);
 }
 
+// A ghost cutoff wider than a subdomain (processors 1 1 2 over a 10 mm box: 5 mm slabs) was
+// a runtime failure of the first rebuild, exit 2, without a location, even from check, and
+// its message called the cutoff "2 x largest radius + skin" when radiation set it. Now both
+// are input errors before step 1: radiation's max_relative_radius 40 (a 40.9 mm cutoff) at
+// enable_heat_transfer's line, with the largest R that fits (the cutoff 2 r + skin + (R - 2)
+// r + (R + 2) 0.01 r = 5 mm gives R = 4.43 for r = 1 mm and the 0.5 mm skin), which then
+// runs; beads of r = 3 mm alone (a 7.5 mm cutoff) at the simulate line, the remedy the ranks.
+TEST(Faults, AGhostCutoffWiderThanASubdomainIsRefusedAtTheLineThatSetsIt) {
+  const fs::path d = tempDir("cutoff");
+  auto box = [](const std::string& r, const std::string& heat) {
+    return "simulation_domain low (0,0,0) high (0.01,0.01,0.01)\nmaterials {m}\n"
+           "material_properties m density 7800 youngsModulus 1e7 poissonsRatio 0.3 coefficientRestitution 0.5 "
+           "coefficientFriction 0.5 thermalConductivity 30 thermalCapacity 500 emissivity 0.5\n" +
+           heat + "particle_template id p material m radius " + r + "\nprocessors 1 1 2\n"
+           "create_particle template p position (0.005,0.005,0.005)\nsimulation_timestep 1e-5\nsimulate time_steps 5\n";
+  };
+  const std::string rad = "enable_heat_transfer initial_particle_temperature 300 enable_radiation yes max_relative_radius ";
+  std::ofstream(d / "wide.in") << box("0.001", rad + "40\n");
+  std::ofstream(d / "fits.in") << box("0.001", rad + "4.43\n");
+  std::ofstream(d / "big.in") << box("0.003", "");
+  for (const char* how : {"check", "run"}) {
+    const std::string out = std::string(how) == "run" ? " --quiet --out " + (d / "o").string() : "";
+    Result r = launch(std::string(how) + " " + (d / "wide.in").string() + out, 2);
+    EXPECT_EQ(r.code, 1) << how << "\n" << r.output;
+    EXPECT_NE(r.output.find("wide.in:4:1: error: a subdomain is 0.005 m thin in z"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("radiation's reach 0.03842 m (its pairs to max_relative_radius 40 mean radii)"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("lower max_relative_radius to 4.43 or less"), std::string::npos) << r.output;
+    r = launch(std::string(how) + " " + (d / "fits.in").string() + out, 2);
+    EXPECT_EQ(r.code, 0) << how << "\n" << r.output;
+    r = launch(std::string(how) + " " + (d / "big.in").string() + out, 2);
+    EXPECT_EQ(r.code, 1) << how << "\n" << r.output;
+    EXPECT_NE(r.output.find("big.in:8:1: error: a subdomain is 0.005 m thin in z"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("2 x the largest radius 0.003 m + the neighbor skin 0.0015 m"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("use fewer ranks along z"), std::string::npos) << r.output;
+  }
+}
+
 // Numbers outside their physical range (config/physical_limits.hpp) are input errors at the
 // number, with the range; sizes that make no sense for the run at their line.
 TEST(Faults, ValuesOutsideTheirPhysicalRangeAreRefusedWhereWritten) {
