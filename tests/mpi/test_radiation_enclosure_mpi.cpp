@@ -95,15 +95,7 @@ TEST(RadiationEnclosureMpi, ClosedBoxBedMatchesOneRankAndRestartsBitForBit) {
 
   const std::string cp = (dir / "cp.h5").string();
   testsupport::runDeck(head + "simulate time_steps 150\nwrite_restart " + cp + "\n", {}, MPI_COMM_WORLD);
-  const io::CheckpointInfo info = io::inspectCheckpoint(cp);
-  RunOptions opts;
-  opts.quiet = true;
-  opts.writeFiles = true;
-  opts.outDir = (dir / "out").string();
-  opts.resumeFrom = cp;
-  opts.resumeSteps = 150;
-  auto resumed = std::make_unique<Simulation>(MPI_COMM_WORLD, io::parseDeckString(info.deck, cp + ":deck", "", {}), opts);
-  resumed->run();
+  auto resumed = heattest::resumeFor(MPI_COMM_WORLD, cp, 150, (dir / "out").string());
   EXPECT_EQ(straight->summary().checksum, resumed->summary().checksum);
   const auto ta = heattest::temperatures(MPI_COMM_WORLD, *straight), tb = heattest::temperatures(MPI_COMM_WORLD, *resumed);
   EXPECT_TRUE(heattest::sameBits(ta, tb)) << "temperatures differ after the restart";

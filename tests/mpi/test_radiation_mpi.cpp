@@ -74,15 +74,7 @@ TEST(RadiationMpi, RestartContinuesBitForBit) {
   const std::string cp = (dir / "cp.h5").string();
   auto straight = testsupport::runDeck(std::string(kDeckHead) + "simulate time_steps 1200\n", {}, MPI_COMM_WORLD);
   testsupport::runDeck(std::string(kDeckHead) + "simulate time_steps 600\nwrite_restart " + cp + "\n", {}, MPI_COMM_WORLD);
-  const io::CheckpointInfo info = io::inspectCheckpoint(cp);
-  RunOptions opts;
-  opts.quiet = true;
-  opts.writeFiles = true;
-  opts.outDir = (dir / "out").string();
-  opts.resumeFrom = cp;
-  opts.resumeSteps = 600;
-  auto resumed = std::make_unique<Simulation>(MPI_COMM_WORLD, io::parseDeckString(info.deck, cp + ":deck", "", {}), opts);
-  resumed->run();
+  auto resumed = heattest::resumeFor(MPI_COMM_WORLD, cp, 600, (dir / "out").string());
   const HeatBooks a = straight->heatBooks(), b = resumed->heatBooks();
   if (rank == 0)
     std::printf("restart: radiated %.17g vs %.17g J, energy error %.3e\n", a.radiated, b.radiated, b.energyError());

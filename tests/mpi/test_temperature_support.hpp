@@ -8,9 +8,11 @@
 #include <cstdint>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "files/checkpoint.hpp"
 #include "support/deck_runner.hpp"
 #include "support/mpi_gather.hpp"
 
@@ -29,6 +31,21 @@ inline std::map<std::int64_t, double> temperatures(MPI_Comm comm, const Simulati
   std::map<std::int64_t, double> out;
   for (std::size_t k = 0; k + 1 < all.size(); k += 2) out[static_cast<std::int64_t>(all[k])] = all[k + 1];
   return out;
+}
+
+// `meltdem resume cp --steps n --out outDir` in this process, on every rank of comm: the
+// checkpoint's own deck, run to the stop.
+inline std::unique_ptr<Simulation> resumeFor(MPI_Comm comm, const std::string& cp, std::int64_t n, const std::string& outDir) {
+  const io::CheckpointInfo info = io::inspectCheckpoint(cp);
+  RunOptions opts;
+  opts.quiet = true;
+  opts.writeFiles = true;
+  opts.outDir = outDir;
+  opts.resumeFrom = cp;
+  opts.resumeSteps = n;
+  auto resumed = std::make_unique<Simulation>(comm, io::parseDeckString(info.deck, cp + ":deck", "", {}), opts);
+  resumed->run();
+  return resumed;
 }
 
 // The same ids with the same temperatures, bit for bit.
