@@ -128,31 +128,28 @@ MigrateResult Comm::migrate(ParticleStore& store, MigrationPayload* payload, boo
   return result;
 }
 
-std::string Comm::cutoffMisfit(double cutoff) const {
+std::optional<Comm::CutoffMisfit> Comm::cutoffMisfit(double cutoff) const {
   for (int a = 0; a < 3; ++a) {
-    const char axis = static_cast<char>('x' + a);
+    const std::string axis(1, static_cast<char>('x' + a));
     const double len = decomp_.length()[a];
     if (decomp_.periodic(a) && len < 2 * cutoff) {
       std::ostringstream m;
-      m << "the periodic box is " << len << " m long in " << axis << ", less than twice the "
-        << "interaction cutoff (" << cutoff << " m); enlarge the "
-        << "domain in " << axis << " or use smaller particles";
-      return m.str();
+      m << "the periodic box is " << len << " m long in " << axis << ", less than twice the interaction cutoff (" << cutoff << " m)";
+      return CutoffMisfit{m.str(), "enlarge the domain in " + axis + " or use smaller particles"};
     }
     if (decomp_.grid(a) > 1) {
       const auto& c = decomp_.cuts(a);
       for (std::size_t k = 0; k + 1 < c.size(); ++k) {
         if (c[k + 1] - c[k] < cutoff) {
           std::ostringstream m;
-          m << "a subdomain is " << (c[k + 1] - c[k]) << " m thin in " << axis
-            << ", less than the interaction cutoff (" << cutoff << " m); use fewer ranks along "
-            << axis << " (processors command) or fewer MPI ranks";
-          return m.str();
+          m << "a subdomain is " << (c[k + 1] - c[k]) << " m thin in " << axis << ", less than the interaction cutoff (" << cutoff
+            << " m)";
+          return CutoffMisfit{m.str(), "use fewer ranks along " + axis + " (processors command) or fewer MPI ranks"};
         }
       }
     }
   }
-  return {};
+  return std::nullopt;
 }
 
 double Comm::cutoffRoom() const {
@@ -168,7 +165,7 @@ double Comm::cutoffRoom() const {
 }
 
 void Comm::checkCutoff(double cutoff) const {
-  if (const std::string misfit = cutoffMisfit(cutoff); !misfit.empty()) throw RuntimeFailure(misfit);
+  if (const auto misfit = cutoffMisfit(cutoff)) throw RuntimeFailure(misfit->what + "; " + misfit->remedy);
 }
 
 void Comm::exchangeGhosts(ParticleStore& store, double cutoff) {

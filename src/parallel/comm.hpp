@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,9 +68,12 @@ class Comm {
   // RuntimeFailure with the remedy when the decomposition is too fine for it.
   void checkCutoff(double cutoff) const;
   // Whether checkCutoff(cutoff) would pass (the same test, without the error).
-  bool fitsCutoff(double cutoff) const { return cutoffMisfit(cutoff).empty(); }
-  // Why the decomposition is too fine for a ghost cutoff, with the remedy ("" when it fits).
-  std::string cutoffMisfit(double cutoff) const;
+  bool fitsCutoff(double cutoff) const { return !cutoffMisfit(cutoff); }
+  // Why the decomposition is too fine for a ghost cutoff, and the remedy (none: it fits).
+  struct CutoffMisfit {
+    std::string what, remedy;
+  };
+  std::optional<CutoffMisfit> cutoffMisfit(double cutoff) const;
   // The largest ghost cutoff the decomposition holds (half a periodic length, a subdomain's
   // width along a cut axis; infinity when nothing bounds it).
   double cutoffRoom() const;

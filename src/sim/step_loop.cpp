@@ -104,11 +104,10 @@ void StepLoop::checkCutoffFits(double rmax, const SourceLoc& at) const {
       reach = sc_.skinUsed + m->listReach(rmax);
       widest = m.get();
     }
-  const std::string misfit = sc_.comm->cutoffMisfit(2 * rmax + reach);
-  if (misfit.empty()) return;
-  // The misfit reads "what; how to fit the decomposition".
-  const std::size_t semi = misfit.find("; ");
-  const std::string what = misfit.substr(0, semi), fit = semi == std::string::npos ? std::string() : misfit.substr(semi + 2);
+  const auto misfit = sc_.comm->cutoffMisfit(2 * rmax + reach);
+  if (!misfit) return;
+  const std::string& what = misfit->what;
+  const std::string& fit = misfit->remedy;
   const std::string parts = ": 2 x the largest radius " + fmtG(rmax) + " m + the neighbor skin " + fmtG(sc_.skinUsed) + " m";
   if (!widest) throw InputError(at, what + parts, fit);
   const Module::ReachAdvice adv = widest->listReachAdvice(sc_.comm->cutoffRoom(), rmax, sc_.skinUsed);
