@@ -163,12 +163,14 @@ def run_case(binary, out, x, R, eps, tw):
     # A source that raises the slab about 3 % above the walls: linear in T^4 - Tw^4 to a few %.
     Q = k_guess * SIDE * SIDE * 2 * (0.03 * tw) / (0.5 * top)
     q = Q / n_src
-    # Time constant of one bead, C / (4 sigma eps^2 A T^3); the bed's slowest mode is about
-    # (layers / pi)^2 of them; 12 of those reach the steady state to 1e-5.
+    # Time constant of one bead, C / (4 sigma eps^2 A T^3), for the step; the bed's slowest
+    # mode (walls held at both ends, the source in the middle: a quarter wave over each half
+    # H) decays with rho c (1 - psi) (2 H / pi)^2 / k, and 24 of those (12 before the half-way
+    # row the drift is measured from) reach the steady state to about 1e-5.
     m = RHO * 4.0 / 3.0 * math.pi * R_BEAD ** 3
     tau = m * C / (4 * SIGMA * eps * eps * 4 * math.pi * R_BEAD ** 2 * (1.1 * tw) ** 3)
-    layers = 0.5 * top / D
-    t_end = 12 * (layers / math.pi) ** 2 * tau * 6
+    tau_bed = RHO * C * (1 - psi_guess) * (2 * (0.5 * top) / math.pi) ** 2 / k_guess
+    t_end = 24 * tau_bed
     dt = 0.5 * tau
     skin = 0.0005  # fixed beads: the list is built once
     beads = "\n".join(decks.particle("bead", p, fixed=True) for p in x)

@@ -50,7 +50,7 @@ Vec3 fibonacciDirection(int i, int n) {
 }
 
 int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span<const NearSphere> near,
-              std::uint64_t seed, std::vector<double>& shares, FarWork& work) {
+              std::uint64_t seed, std::vector<double>& shares, FarWork& work, std::span<const MediumHole> holes) {
   const std::size_t ns = sc.surfaces.size(), nr = static_cast<std::size_t>(std::max(0, sc.rays));
   shares.assign(ns + 1, 0.0);
   if (work.lattice.size() != nr) {
@@ -109,6 +109,24 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
     for (std::size_t k = k0; k < k1; ++k)
       if (work.lattice[k].dot(u) > cosHalf && dist < coneDist[k]) coneDist[k] = dist;
   }
+  // The medium starts where the near neighbours end (those are explicit, the medium stands for
+  // the particles beyond them): farther than `clear` from the centre.
+  double clear = r;
+  for (const NearSphere& s : near) clear = std::max(clear, (s.x - x).norm() + s.r);
+  const MediumGrid* medium = sc.medium && !sc.medium->clear() ? sc.medium : nullptr;
+  auto transmitted = [&](const Vec3& o, const Vec3& d, double t) {
+    const Vec3 oc = o - x;
+    const double b = oc.dot(d), disc = b * b - (oc.squaredNorm() - clear * clear);
+    double tau;
+    if (disc <= 0) {
+      tau = opticalDepth(*medium, o, d, 0, t, holes);
+    } else {
+      const double ta = -b - std::sqrt(disc), tb = -b + std::sqrt(disc);
+      tau = opticalDepth(*medium, o, d, 0, std::min(ta, t), holes) +
+            opticalDepth(*medium, o, d, std::max(tb, 0.0), t, holes);
+    }
+    return std::exp(-tau);
+  };
   // The first segment of each direction no neighbour takes before a surface.
   auto& seg = work.seg;
   seg.resize(nr);
@@ -123,6 +141,7 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
   }
   int free = 0;
   work.nearest = kInf;
+  work.absorbed = 0;
   for (std::size_t k = 0; k < nr; ++k) {
     if (blocked[k]) continue;  // the near field's direction
     ++free;
@@ -132,6 +151,11 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
     int wraps = 0;
     FarSegment g = seg[k];
     for (int bounce = 0; bounce <= kMaxBounces && w > 0;) {
+      if (medium) {
+        const double kept = w * transmitted(o, d, g.self || g.hitSurface >= 0 ? g.t : g.tExit);
+        work.absorbed += w - kept;
+        w = kept;
+      }
       if (g.self) {
         w *= 1 - eps;  // what the particle absorbs of its own light exchanges nothing
         o = o + g.t * d;
@@ -160,8 +184,10 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
       g = segment(o, d, false);
     }
   }
-  if (free > 0)
+  if (free > 0) {
     for (double& v : shares) v /= free;
+    work.absorbed /= free;
+  }
   return free;
 }
 

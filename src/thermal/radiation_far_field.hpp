@@ -23,13 +23,17 @@
 // periodic one. A ray whose weight fell below kRouletteWeight goes on with the probability
 // weight / kRouletteWeight at that weight, else ends (Russian roulette: the expected shares
 // are unchanged, and a ray in a grey cavity ends after a few reflections instead of tens);
-// after kMaxBounces reflections what it still carries returns to the particle.
+// after kMaxBounces reflections what it still carries returns to the particle. Beyond its near
+// neighbours a ray crosses the far particles of a packing as an absorbing medium
+// (radiation_medium.hpp), when the scene has one: what the medium absorbs returns to the
+// particle too (it exchanges nothing).
 #include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "core/vec3.hpp"
+#include "thermal/radiation_medium.hpp"
 #include "walls/wall.hpp"
 
 namespace meltdem::thermal {
@@ -52,6 +56,7 @@ struct FarScene {
   std::array<bool, 3> periodic{false, false, false};
   double time = 0;  // the pose of moving meshes
   int rays = 64;
+  const MediumGrid* medium = nullptr;  // the far particles of packings, or none
 };
 
 struct NearSphere {
@@ -79,14 +84,16 @@ struct FarWork {
   std::vector<unsigned char> blocked;
   std::vector<FarSegment> seg;
   double nearest = 0;  // out: the shortest free first segment (to a surface or the boundary)
+  double absorbed = 0;  // out: the share of the free directions' emission the medium took
 };
 
 // The exchange factors of a sphere (x, r, emissivity eps) against `scene`, given its near
 // neighbours: shares[k] for surface k, shares[surfaces.size()] for the surroundings, each a
 // share of the free directions' emission (with what returns to the particle, they sum to 1).
 // Returns the number of free directions (0: every direction met a neighbour; shares all 0).
+// holes: the sphere and its near neighbours taken out of the medium (mediumHole), if any.
 int farShares(const FarScene& scene, const Vec3& x, double r, double eps, std::span<const NearSphere> near,
-              std::uint64_t seed, std::vector<double>& shares, FarWork& work);
+              std::uint64_t seed, std::vector<double>& shares, FarWork& work, std::span<const MediumHole> holes = {});
 
 // The i-th of n directions of the spherical Fibonacci lattice (unit vectors).
 Vec3 fibonacciDirection(int i, int n);

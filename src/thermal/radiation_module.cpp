@@ -25,7 +25,7 @@ std::vector<double> emissivities(const cmd::EnableHeatTransfer& cfg, const std::
 namespace {
 FieldId addScaleField(ParticleStore& store) {
   // Recomputed every step from the owners' neighbours and sent to the ghosts: no flags.
-  return store.addField({"radiation_view_scale", FieldType::Double, 1, 0});
+  return store.addField({"radiation_view_sum", FieldType::Double, 1, 0});
 }
 FieldId addReferenceField(ParticleStore& store) {
   // The position and radius the pair geometry is cached for: a per-particle state, so it

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include <mpi.h>
+
 #include "core/errors.hpp"
 
 namespace meltdem::thermal {
@@ -166,25 +168,28 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
     }
   for (std::size_t i = 0; i < nl; ++i)
     if (flag[i] & kFractions) pairF_[i] = sumPairFractions(static_cast<int>(i), af_.data());
-  // Each particle's scale, and the ghosts' from their owners.
+  // Each particle's unscaled view sum, and the ghosts' from their owners: its scale and how
+  // much of its view its neighbours fill (the reflections' share that stays among them).
   viewSum_.assign(pairF_.begin(), pairF_.begin() + n);
-  double* scale = s.col<double>(fScale_);
-  for (int i = 0; i < n; ++i) scale[i] = 1 / std::max(1.0, viewSum_[static_cast<std::size_t>(i)]);
+  double* sum = s.col<double>(fScale_);
+  std::copy(viewSum_.begin(), viewSum_.end(), sum);
   comm.updateGhosts(s, {fScale_});
-  scale = s.col<double>(fScale_);
-  // The scaled pairs of every particle whose scale or view factors changed.
+  sum = s.col<double>(fScale_);
+  auto scaleOf = [&](int i) { return 1 / std::max(1.0, sum[i]); };
+  auto fillOf = [&](int i) { return std::min(1.0, sum[i]); };
+  // The scaled pairs of every particle whose view sum or view factors changed.
   const bool allScales = scaleSeen_.size() != nl;
   if (allScales) scaleSeen_.assign(nl, 0.0);
   for (std::size_t i = 0; i < nl; ++i) {
-    if (!allScales && scaleSeen_[i] == scale[i] && !(flag[i] & kFractions)) continue;
-    scaleSeen_[i] = scale[i];
+    if (!allScales && scaleSeen_[i] == sum[i] && !(flag[i] & kFractions)) continue;
+    scaleSeen_[i] = sum[i];
     for (int e = adjStart_[i]; e < adjStart_[i + 1]; ++e) {
       const std::size_t k = static_cast<std::size_t>(adj_[static_cast<std::size_t>(e)]);
       const int a = pairs_[k].first, b = pairs_[k].second;
-      afScaled_[k] = af_[k] * std::min(scale[a], scale[b]);
+      afScaled_[k] = af_[k] * std::min(scaleOf(a), scaleOf(b));
       flag[a] |= kUsed;
       flag[b] |= kUsed;
-      links_[k].G = kStefanBoltzmann * epsOf(a) * epsOf(b) * afScaled_[k];
+      links_[k].G = kStefanBoltzmann * pairGreyFactor(epsOf(a), epsOf(b), fillOf(a), fillOf(b)) * afScaled_[k];
     }
   }
   // What each changed particle's fractions leave is its far field.
@@ -208,16 +213,25 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
   const bool all = std::any_of(scene_.surfaces.begin(), scene_.surfaces.end(), [](const FarSurface& f) { return f.moves(); });
   const double level = free_ ? free_->level : 0.0;
   const double* farRef = s.col<double>(fFarRef_);
+  stale_.assign(static_cast<std::size_t>(n), 0);
+  bool anyStale = false;
   for (int i = 0; i < n; ++i) {
     const std::size_t iu = static_cast<std::size_t>(i);
     const double f = std::max(0.0, 1 - used_[iu]), r = refRadius(ref, i);
     const double* q = farRef + kFarRefSlots * iu;
     const double T = set_.farTolerance, tol = T * std::max(r, q[7]), fe = farFraction(i, f);
-    const bool stale = all || q[3] == 0 || q[5] != static_cast<double>(stride) || q[6] != level ||
-                       (refPosition(ref, i) - Vec3(q[0], q[1], q[2])).squaredNorm() > tol * tol ||
-                       std::abs(r - q[3]) > T * r || std::abs(fe - q[4]) > T ||
-                       (q[4] == 0) != (fe == 0);
-    if (stale) traceFarField(s, i);
+    stale_[iu] = all || q[3] == 0 || q[5] != static_cast<double>(stride) || q[6] != level ||
+                 (refPosition(ref, i) - Vec3(q[0], q[1], q[2])).squaredNorm() > tol * tol ||
+                 std::abs(r - q[3]) > T * r || std::abs(fe - q[4]) > T || (q[4] == 0) != (fe == 0);
+    anyStale = anyStale || stale_[iu];
+  }
+  if (set_.rays > 0)
+    refreshMedium(s, comm, anyStale,
+                  std::any_of(dirtyList_.begin(), dirtyList_.end(), [n](int i) { return i < n; }));
+  for (int i = 0; i < n; ++i) {
+    const std::size_t iu = static_cast<std::size_t>(i);
+    const double f = std::max(0.0, 1 - used_[iu]);
+    if (stale_[iu]) traceFarField(s, i);
     // This step's fraction times the shares of the last trace.
     const double* sh = s.col<double>(fFar_) + kFarSlots * iu;
     farBase_[iu] = kStefanBoltzmann * epsOf(i) * area_[iu] * f;
@@ -265,6 +279,34 @@ void RadiationNetwork::setScene(const Comm& comm, const ContactForces& contacts,
   scene_.periodic = dec.periodicFlags();
   scene_.time = time;
   scene_.rays = set_.rays;
+  scene_.medium = &medium_;
+}
+
+void RadiationNetwork::refreshMedium(const ParticleStore& s, Comm& comm, bool anyStale, bool changed) {
+  const Decomposition& dec = comm.decomposition();
+  const int n = s.nOwned();
+  const double* ref = s.col<double>(fRef_);
+  double rmax = 0;
+  for (int i = 0; i < n; ++i) rmax = std::max(rmax, refRadius(ref, i));
+  double local[3] = {anyStale ? 1.0 : 0.0, changed ? 1.0 : 0.0, rmax}, global[3];
+  MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_MAX, comm.mpi());
+  if (global[1] > 0 || dec.lo() != mediumLo_ || dec.hi() != mediumHi_) mediumStale_ = true;
+  if (global[0] == 0 || !mediumStale_) return;
+  mediumLo_ = dec.lo();
+  mediumHi_ = dec.hi();
+  medium_ = mediumShape(dec.lo(), dec.hi(), global[2]);
+  binX_.resize(static_cast<std::size_t>(n));
+  binR_.resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    binX_[static_cast<std::size_t>(i)] = refPosition(ref, i);
+    binR_[static_cast<std::size_t>(i)] = refRadius(ref, i);
+  }
+  mediumSums_.assign(2 * medium_.cells(), 0);
+  binParticles(medium_, binX_, binR_, mediumSums_);
+  MPI_Allreduce(MPI_IN_PLACE, mediumSums_.data(), static_cast<int>(mediumSums_.size()), MPI_INT64_T, MPI_SUM,
+                comm.mpi());
+  setExtinction(medium_, mediumSums_);
+  mediumStale_ = false;
 }
 
 void RadiationNetwork::traceFarField(ParticleStore& s, int i) {
@@ -280,18 +322,23 @@ void RadiationNetwork::traceFarField(ParticleStore& s, int i) {
   if (f == 0) return;  // nothing beyond the neighbours, or all under the liquid
   sharesBuf_.assign(stride, 0.0);
   int free = 0;
-  if (ns > 0 && set_.rays > 0) {
+  if ((ns > 0 || !medium_.clear()) && set_.rays > 0) {
     // The neighbours that take part of the view (within the cutoff), where the references put them.
+    // They and the particle itself leave holes in the medium, where their owners binned them.
     nearBuf_.clear();
+    holesBuf_.clear();
+    if (!medium_.clear()) holesBuf_.push_back(mediumHole(medium_, refPosition(ref, i), refRadius(ref, i)));
     for (int e = adjStart_[iu]; e < adjStart_[iu + 1]; ++e) {
       const std::size_t k = static_cast<std::size_t>(adj_[static_cast<std::size_t>(e)]);
       if (af_[k] == 0) continue;
       const int o = pairs_[k].first == i ? pairs_[k].second : pairs_[k].first;
       nearBuf_.push_back({refPosition(ref, o) + s.shift()[o], refRadius(ref, o)});
+      if (!medium_.clear()) holesBuf_.push_back(mediumHole(medium_, refPosition(ref, o), refRadius(ref, o)));
     }
     const std::uint64_t seed = 0x6a09e667f3bcc909ULL ^ static_cast<std::uint64_t>(s.id()[i]);
     free = farShares(scene_, refPosition(ref, i) + s.shift()[i], refRadius(ref, i),
-                     set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_, farWork_);
+                     set_.emissivity[static_cast<std::size_t>(s.material()[i])], nearBuf_, seed, sharesBuf_, farWork_,
+                     holesBuf_);
   }
   if (free == 0) sharesBuf_[ns] = 1;  // nothing to see, or no free direction: all leaves
   if (free > 0 && std::isfinite(farWork_.nearest)) q[7] = farWork_.nearest;

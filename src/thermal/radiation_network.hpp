@@ -3,7 +3,7 @@
 // (the near field), and with walls held at a temperature and the surroundings (at T_env)
 // through what each particle sees beyond its neighbours (the far field).
 //
-//   pair  (a, b):  Q_a += G_ab (T_b^4 - T_a^4), Q_b -= the same,  G_ab = sigma eps_a eps_b AF_ab
+//   pair  (a, b):  Q_a += G_ab (T_b^4 - T_a^4), Q_b -= the same,  G_ab = sigma g_ab AF_ab
 //   wall  (i, w):  Q_i += sigma eps_i A_i f_i B_iw (T_w^4 - T_i^4)
 //   env   i:       Q_i += sigma eps_i A_i f_i B_ie (T_env^4 - T_i^4)
 //
@@ -13,8 +13,11 @@
 // so it stays antisymmetric. What the scaled pairs leave, f_i = 1 - sum_j s F_ij >= 0, is the
 // far field: rays (radiation_far_field.hpp) give the exchange factors B_iw of every wall
 // (primitive or mesh) and B_ie of the surroundings, with the walls' diffuse reflections,
-// so a closed isothermal enclosure is a black cavity. eps_a eps_b neglects the reflections
-// between two near spheres (the reflected share goes nowhere).
+// so a closed isothermal enclosure is a black cavity, and the particles beyond the
+// neighbours stop them inside a packing (radiation_medium.hpp). g_ab = pairGreyFactor(eps_a,
+// eps_b, u_a, u_b) (view_factor.hpp) counts the reflections between neighbours, u_i = min(1,
+// sum_j F_ij) the share of i's view they fill; the unscaled sums travel to the ghosts in
+// the view-sum field, so both ends of a pair compute the same g.
 //
 // Sums run link by link in list order into both ends (canonical partner order), then walls
 // in deck order, then the surroundings: the same bits on any rank count.
@@ -66,7 +69,7 @@ class RadiationNetwork {
  public:
   // Refresh distance of the reference positions and radii, relative to the radius.
   static constexpr double kRefresh = 0.01;
-  // scaleField: 1 double (sent to ghosts here); refField: 4 doubles, x_ref and r_ref, with
+  // scaleField: 1 double, the unscaled view sum (sent to ghosts here); refField: 4 doubles, x_ref and r_ref, with
   // kBorder | kMigrate | kCheckpoint (their zero start forces a refresh).
   // farField: kFarSlots doubles, each particle's shares from its last trace (surfaces, then
   // the surroundings); farRefField: kFarRefSlots doubles, what it was traced with (x, r, the
@@ -121,6 +124,10 @@ class RadiationNetwork {
   void rebuildPairs(const ParticleStore& s, const NeighborList& list);
   void setScene(const Comm& comm, const ContactForces& contacts, double time);
   void traceFarField(ParticleStore& s, int i);
+  // The far particles as a medium (radiation_medium.hpp), rebuilt from the references when a
+  // trace needs it and any reference changed since (collective): the grid a trace sees is a
+  // function of the references alone, as on any rank count and after a restart.
+  void refreshMedium(const ParticleStore& s, Comm& comm, bool anyStale, bool changed);
   std::size_t refreshReferences(ParticleStore& s, Comm& comm);
   double pairArea(const ParticleStore& s, std::size_t k) const;
   double sumPairFractions(int i, const double* perPair) const;
@@ -151,8 +158,16 @@ class RadiationNetwork {
   std::vector<double> farBase_;              // per owned: sigma eps A f (W/K^4); times a share, a G
   std::vector<double> farWalls_;             // per owned: f sum_w B_iw (the walls' share)
   std::vector<NearSphere> nearBuf_;
+  std::vector<MediumHole> holesBuf_;
   std::vector<double> sharesBuf_;
   FarWork farWork_;
+  MediumGrid medium_;
+  bool mediumStale_ = true;
+  Vec3 mediumLo_{0, 0, 0}, mediumHi_{0, 0, 0};
+  std::vector<std::int64_t> mediumSums_;
+  std::vector<Vec3> binX_;
+  std::vector<double> binR_;
+  std::vector<char> stale_;
   std::vector<double> fEnv_, area_;
   mutable std::vector<double> t4_, t3_;      // per local, once per evaluation
   double env4_ = 0;

@@ -17,11 +17,22 @@
 // touching) and log10(r_l / r_s) in [0, 1] (radius ratios above 10 use 10), bilinear in
 // between. exchangeArea(ra, rb, d) = A_s F_s->l, which reciprocity makes the same seen from
 // either sphere, so a pair's exchange is antisymmetric to the bit.
+//
+// pairGreyFactor: the share of sphere a's emission towards sphere b that b finally absorbs
+// (the eps_a eps_b of black-body exchange, with the reflections), when a share u_a (u_b)
+// of what a (b) reflects goes on to spheres like its partner, at nearly its partner's
+// temperature: eps_a eps_b / (1 - (1 - eps_a)(1 - eps_b) u_a u_b). Alone in open space (u
+// = 0) it is eps_a eps_b; inside a packing that fills the view (u = 1) it is the grey
+// factor of two facing walls, 1 / (1/eps_a + 1/eps_b - 1), which is what the
+// Breitbach-Barthels correlation has. Symmetric in (a, b).
 #include <vector>
 
 namespace meltdem::thermal {
 
 double pointToSphere(double H, double cosPhi);
+inline double pairGreyFactor(double epsA, double epsB, double uA, double uB) {
+  return epsA * epsB / (1 - (1 - epsA) * (1 - epsB) * uA * uB);
+}
 double sphereToSphere(double r1, double r2, double d, int n = 1000);
 
 class ViewFactorTable {

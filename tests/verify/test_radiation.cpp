@@ -5,9 +5,11 @@
 //   * one sphere into 0 K surroundings: T(t) = T0 (1 + 3 k T0^3 t)^(-1/3), k = eps sigma A / C;
 //   * into surroundings at Te: t(T) = (P(T0) - P(T)) / k,
 //       P(T) = (ln((T - Te)/(T + Te)) - 2 atan(T/Te)) / (4 Te^3)   (dP/dT = 1/(T^4 - Te^4));
-//   * two spheres: one step against the closed rate (pair sigma eps1 eps2 A F (T2^4 - T1^4),
-//     F from the table; the rest of the view to the surroundings), and the books closing to
-//     round-off over many steps.
+//   * two spheres: one step against the closed rate (pair sigma g A F (T2^4 - T1^4), F from
+//     the table, g = eps1 eps2 / (1 - (1 - eps1)(1 - eps2) F^2) the share of one sphere's
+//     emission the other absorbs after the reflections between them (Gebhart's factor of a
+//     pair in black surroundings, each seeing the other with F); the rest of the view to the
+//     surroundings), and the books closing to round-off over many steps.
 // Walls, seen through the far field's rays, are checked in test_radiation_enclosure.cpp.
 #include <gtest/gtest.h>
 
@@ -149,7 +151,8 @@ TEST(Radiation, IntervalErrorGrowsAsTheHeldStep) {
 }
 
 // One step is forward Euler from the initial temperatures, so the closed rates give the
-// new temperatures to round-off: tolerance 1e-12 relative on the temperature change.
+// new temperatures to round-off: tolerance 1e-11 relative on the temperature change (one
+// unit in the last place of 1500 K, 2.3e-13 K, is already 1.3e-12 of the hot sphere's).
 TEST(Radiation, TwoSpheresExchangeTheClosedRate) {
   const double T1 = 1500, T2 = 500, d = 3e-3, dt = 1e-3;
   const std::string deck =
@@ -164,15 +167,16 @@ TEST(Radiation, TwoSpheresExchangeTheClosedRate) {
   auto one = testsupport::runDeck(withRegion + "simulate time_steps 1\n");
   const ViewFactorTable table;
   const double AF = table.exchangeArea(kR, kR, d), F = AF / kArea;
-  const double pair = kStefanBoltzmann * 0.8 * 0.6 * AF * (std::pow(T2, 4) - std::pow(T1, 4));  // into sphere 1
+  const double g = 0.8 * 0.6 / (1 - 0.2 * 0.4 * F * F);
+  const double pair = kStefanBoltzmann * g * AF * (std::pow(T2, 4) - std::pow(T1, 4));  // into sphere 1
   const double env1 = -kStefanBoltzmann * 0.8 * kArea * (1 - F) * std::pow(T1, 4);
   const double env2 = -kStefanBoltzmann * 0.6 * kArea * (1 - F) * std::pow(T2, 4);
   const double want1 = dt * (pair + env1) / kCap, want2 = dt * (-pair + env2) / kCap;
   const double got1 = temperatureOf(*one, 1) - T1, got2 = temperatureOf(*one, 2) - T2;
   std::printf("two spheres, d = 3 R: F = %.5f (quadrature %.5f); dT1 %.9e vs %.9e, dT2 %.9e vs %.9e; net pair rate %.4e W\n", F,
               sphereToSphere(kR, kR, d), got1, want1, got2, want2, pair);
-  EXPECT_NEAR(got1, want1, 1e-12 * std::abs(want1) + 1e-12);
-  EXPECT_NEAR(got2, want2, 1e-12 * std::abs(want2) + 1e-12);
+  EXPECT_NEAR(got1, want1, 1e-11 * std::abs(want1));
+  EXPECT_NEAR(got2, want2, 1e-11 * std::abs(want2));
   // The log's split: no wall, so all of radiated went to the surroundings; the cold sphere
   // gained -pair dt from the hot one (the only particle with a net gain from the pair).
   const HeatBooks b1 = one->heatBooks();
