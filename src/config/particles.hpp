@@ -54,7 +54,10 @@ struct RateInsertion {
   std::string region;
   std::string distribution;
   bool massRate = true;             // mass_rate (kg/s) or particle_rate (1/s)
-  double rate = 0;
+  double rate = 0;                  // with `total`: total / (end_time - start_time), set by the scene
+  // mass M / particle_count N: the charge over [start_time, end_time); the schedule reaches
+  // it at end_time and owes no more (unset: rate x the pulses).
+  std::optional<double> total;
   double everyTime = 0;             // s between pulses; 0: 1000 time steps
   double startTime = 0;             // s (absolute simulated time); < 0: the time of the command
   std::optional<double> endTime;    // s: no pulse at or after it

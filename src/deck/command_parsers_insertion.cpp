@@ -1,5 +1,6 @@
 // insertion mode rate_in_region|stream (particles charged during the run) and
 // disable_command id ID.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -49,6 +50,8 @@ void parseRateInsertion(ParseContext& c, const CommandLine& cl) {
           {"particle_distribution", 1, "a particle_distribution id"},
           {"mass_rate", 1, "a number > 0 (kg/s)"},
           {"particle_rate", 1, "a number > 0 (1/s)"},
+          {"mass", 1, "a mass > 0 (kg, the total from start_time to end_time)"},
+          {"particle_count", 1, "an integer >= 1 (the total from start_time to end_time)"},
           {"insert_every_time", 1, "a time > 0 (s)"},
           {"start_time", 1, "a time >= 0 (s)"},
           {"end_time", 1, "a time > 0 (s)"},
@@ -83,16 +86,31 @@ void parseRateInsertion(ParseContext& c, const CommandLine& cl) {
     lookupId(c, a, c.distributions, "particle_distribution", *t,
              "particle_distribution id NAME templates {..} fractions {..}");
   }
-  if (a.has("mass_rate") && a.has("particle_rate")) {
-    c.error(a.at(*a.keyToken("particle_rate")), "give either 'mass_rate' or 'particle_rate', not both",
-            "mass_rate is kg/s, particle_rate particles/s");
-  } else if (!a.has("mass_rate") && !a.has("particle_rate")) {
+  // One way to say the charge: a rate, or (Aspherix's spelling) a total over the interval.
+  static const char* const kAmounts[] = {"mass_rate", "particle_rate", "mass", "particle_count"};
+  std::vector<const Token*> given;
+  for (const char* k : kAmounts)
+    if (const Token* t = a.keyToken(k)) given.push_back(t);
+  std::sort(given.begin(), given.end(), [](const Token* x, const Token* y) { return x->off < y->off; });
+  if (given.size() > 1) {
+    c.error(a.at(*given[1]), "give one of 'mass_rate', 'particle_rate', 'mass' and 'particle_count', not " +
+                                 shown(given[0]->text) + " and " + shown(given[1]->text),
+            "mass_rate is kg/s, particle_rate particles/s; mass (kg) and particle_count are totals from start_time to end_time");
+  } else if (given.empty() && !a.mistyped("mass_rate") && !a.mistyped("particle_rate") && !a.mistyped("mass") &&
+             !a.mistyped("particle_count")) {
     c.error(ins.loc, "insertion mode " + std::string(stream ? "stream" : "rate_in_region") +
-                         " needs 'mass_rate KG_PER_S' or 'particle_rate N_PER_S'",
-            "e.g. mass_rate 0.5");
+                         " needs 'mass_rate KG_PER_S', 'particle_rate N_PER_S', 'mass KG' or 'particle_count N'",
+            "e.g. mass_rate 0.5, or mass 2 with end_time");
   }
   if (auto r = a.number("mass_rate", positive())) ins.massRate = true, ins.rate = *r;
   if (auto r = a.number("particle_rate", positive())) ins.massRate = false, ins.rate = *r;
+  if (auto m = a.number("mass", positive())) ins.massRate = true, ins.total = *m;
+  if (auto n = a.integer("particle_count", 1, kMaxInt)) ins.massRate = false, ins.total = static_cast<double>(*n);
+  for (const char* k : {"mass", "particle_count"})
+    if (const Token* t = a.keyToken(k); t && !a.has("end_time") && !a.mistyped("end_time"))
+      c.error(a.at(*t), std::string("'") + k + "' is the total charged from start_time to end_time, but no end_time is given",
+              std::string("add 'end_time T', or give a rate (") + (k[0] == 'm' ? "mass_rate KG_PER_S" : "particle_rate N_PER_S") +
+                  ") instead");
   if (auto v = a.number("insert_every_time", positive())) ins.everyTime = *v;
   if (auto v = a.number("start_time", nonNegative())) ins.startTime = *v;
   if (auto v = a.number("end_time", positive())) {

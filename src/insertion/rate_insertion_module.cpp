@@ -109,7 +109,11 @@ std::int64_t RateInsertionModule::scheduledPulses(double tol) const {
 
 double RateInsertionModule::delivered() const { return cfg_.massRate ? insertedMass_ : static_cast<double>(inserted_); }
 
-double RateInsertionModule::scheduledAmount(std::int64_t pulses) const { return cfg_.rate * every_ * static_cast<double>(pulses); }
+double RateInsertionModule::scheduledAmount(std::int64_t pulses) const {
+  const double amount = cfg_.rate * every_ * static_cast<double>(pulses);
+  // A total over the interval: the last pulse's interval may reach past end_time.
+  return cfg_.total ? std::min(amount, *cfg_.total) : amount;
+}
 
 bool RateInsertionModule::stillOwes(double owed, bool final) const {
   if (pending_ < 0) return owed > 0;

@@ -453,6 +453,14 @@ void Simulation::insertByRate(const cmd::RateInsertion& c) {
   }
   cmd::RateInsertion cfg = c;
   if (cfg.startTime < 0) cfg.startTime = sc_.time;  // not given: from now on
+  if (cfg.total) {
+    // A total over the interval: its rate, and a schedule that stops owing at the total.
+    if (!(*cfg.endTime > cfg.startTime))
+      throw InputError(c.loc, "end_time " + fmtG(*cfg.endTime) + " s is not after the start of the insertion (" +
+                                  fmtG(cfg.startTime) + " s, the time of the command), so its total has no interval",
+                       "give an end_time later than " + fmtG(cfg.startTime) + " s, or a start_time before end_time");
+    cfg.rate = *cfg.total / (*cfg.endTime - cfg.startTime);
+  }
   if (c.everyTime > 0) pulseIntervals_.emplace_back(c.loc, c.everyTime);
   auto m = std::make_unique<RateInsertionModule>(cfg, region, std::move(templates), *dist, S.walls, S.domain->low,
                                                  S.domain->high, S.periodic, std::move(initialise));

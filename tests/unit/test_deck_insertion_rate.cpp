@@ -52,7 +52,19 @@ TEST(DeckRateInsertion, NeedsExactlyOneRate) {
   expectOne("insertion mode rate_in_region id I region box particle_distribution d\n", "deck.in:8:1",
             {"mass_rate", "particle_rate"});
   expectOne("insertion mode rate_in_region id I region box particle_distribution d mass_rate 1 particle_rate 3\n",
-            "deck.in:8:83", {"not both"});
+            "deck.in:8:83", {"not 'mass_rate' and 'particle_rate'"});
+}
+
+// Aspherix's spelling of the charge: a total over [start_time, end_time).
+TEST(DeckRateInsertion, TotalOverTheInterval) {
+  const std::string ins = "insertion mode rate_in_region id I region box particle_distribution d ";  // col 71 on
+  EXPECT_TRUE(errorsOf(kPre + ins + "mass 2 end_time 1\n").empty());
+  EXPECT_TRUE(errorsOf(kPre + ins + "particle_count 40 start_time 0.5 end_time 1\n").empty());
+  expectOne(ins + "mass 2\n", "deck.in:8:71", {"'mass' is the total charged from start_time to end_time", "add 'end_time T'"});
+  expectOne(ins + "particle_count 40\n", "deck.in:8:71", {"no end_time is given", "particle_rate N_PER_S"});
+  expectOne(ins + "mass_rate 1 mass 2 end_time 1\n", "deck.in:8:83", {"not 'mass_rate' and 'mass'"});
+  expectOne(ins + "particle_count 2.5 end_time 1\n", "deck.in:8:86", {"particle_count"});
+  expectOne(ins + "mass 0 end_time 1\n", "deck.in:8:76", {"'mass' must be > 0"});
 }
 
 TEST(DeckRateInsertion, StreamVelocityMustEnterThroughTheFace) {
