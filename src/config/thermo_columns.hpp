@@ -49,7 +49,8 @@ inline constexpr ThermoColumnInfo kHeatColumns[] = {
     {"radiated_surroundings", "J", "the part of radiated that went to the surroundings (negative: received)", ColumnNeeds::Radiation},
     {"radiated_between_particles", "J", "heat particles gained net by radiation from other particles", ColumnNeeds::Radiation},
     {"wall_heat", "J", "heat conducted in from walls held at a temperature (part of heat_in)", ColumnNeeds::Heat},
-    {"convected", "J", "heat received from the builtin fluid by convection", ColumnNeeds::Fluid},
+    {"convected", "J", "heat received from the builtin fluid's liquid by convection", ColumnNeeds::Fluid},
+    {"gas_heat", "J", "heat received by convection from the gas above the liquid level (part of heat_in)", ColumnNeeds::Fluid},
 };
 
 // The columns of a deck without status_style.

@@ -19,6 +19,9 @@
 // capacity (J/K, the fluid temperature then evolves), the same as `cell_heat_capacity`.
 // With ranz_marshall the per-cell capacity is spelled `cell_heat_capacity`; without it,
 // giving both spellings is an error (they would set one value twice).
+// The gas above the level: gas_temperature TG (gas_heat_transfer_coefficient HG |
+// gas_ranz_marshall gas_conductivity KG gas_viscosity MUG gas_density RHOG gas_heat_capacity CG
+// [gas_velocity (..)]); it needs liquid_level (without a level the fluid is everywhere).
 #include "deck/command_parsers.hpp"
 #include "deck/command_parsers_common.hpp"
 #include "deck/suggest.hpp"
@@ -36,6 +39,58 @@ bool needHeat(ParseContext& c, const SourceLoc& at, const std::string& what) {
     c.error(at, what + " needs an enable_heat_transfer command before it",
             "add '" + std::string(kHeatExample) + "' above this line");
   return false;
+}
+
+const char* const kGasProps[] = {"gas_conductivity", "gas_viscosity", "gas_density", "gas_heat_capacity"};
+const char* const kGasKeys[] = {"gas_heat_transfer_coefficient", "gas_ranz_marshall", "gas_conductivity", "gas_viscosity",
+                                "gas_density", "gas_heat_capacity", "gas_velocity"};
+
+// The gas keywords of enable_cfd_coupling (header comment).
+void readGas(ParseContext& c, Args& a, cmd::EnableCfdCoupling& f) {
+  const Token* tg = a.keyToken("gas_temperature");
+  if (!tg) {
+    if (!a.mistyped("gas_temperature"))
+      for (const char* k : kGasKeys)
+        a.notApplicable(k, "enable_cfd_coupling without 'gas_temperature'",
+                        "the gas needs its temperature: add 'gas_temperature TG' (K)");
+    return;
+  }
+  cmd::GasConvection g;
+  g.loc = a.at(*tg);
+  if (!a.has("liquid_level") && !a.mistyped("liquid_level"))
+    c.error(g.loc, "gas_temperature sets the gas above the liquid's level, but no liquid_level is given",
+            "add 'liquid_level H' (with fluid_density), or drop the gas keywords: without a level the fluid is everywhere");
+  if (auto v = a.number("gas_temperature", positive())) g.temperature = *v;
+  const Token* htc = a.keyToken("gas_heat_transfer_coefficient");
+  const Token* ranz = a.keyToken("gas_ranz_marshall");
+  if (htc && ranz) {
+    c.error(a.at(htc->off > ranz->off ? *htc : *ranz),
+            "enable_cfd_coupling takes 'gas_heat_transfer_coefficient' or 'gas_ranz_marshall', not both",
+            "they are mutually exclusive: keep one");
+    return;  // which of them the other gas keywords belong to is unknown
+  } else if (!htc && !ranz && !a.mistyped("gas_heat_transfer_coefficient") && !a.mistyped("gas_ranz_marshall")) {
+    c.error(g.loc, "gas_temperature needs 'gas_heat_transfer_coefficient HG' or 'gas_ranz_marshall ...'",
+            "e.g. gas_heat_transfer_coefficient 30, or gas_ranz_marshall gas_conductivity 0.08 gas_viscosity 5e-5 "
+            "gas_density 0.3 gas_heat_capacity 1200");
+  }
+  if (auto h = a.number("gas_heat_transfer_coefficient", nonNegative())) g.heatTransferCoefficient = *h;
+  if (ranz) {
+    g.htcModel = cmd::HeatTransferCoefficientModel::RanzMarshall;
+    for (const char* k : kGasProps) a.requireFor(k, *ranz);
+    if (auto v = a.number("gas_conductivity", positive())) g.conductivity = *v;
+    if (auto v = a.number("gas_viscosity", positive())) g.viscosity = *v;
+    if (auto v = a.number("gas_density", positive())) g.density = *v;
+    if (auto v = a.number("gas_heat_capacity", positive())) g.heatCapacity = *v;
+    if (auto v = a.vec3("gas_velocity")) g.velocity = *v;
+  } else if (!a.mistyped("gas_ranz_marshall")) {
+    for (const char* k : kGasProps)
+      a.notApplicable(k, "enable_cfd_coupling without 'gas_ranz_marshall'",
+                      "the gas properties are the inputs of 'gas_ranz_marshall'; with 'gas_heat_transfer_coefficient' "
+                      "the gas's h is constant");
+    a.notApplicable("gas_velocity", "enable_cfd_coupling without 'gas_ranz_marshall'",
+                    "the gas's velocity enters its Reynolds number only: add gas_ranz_marshall or drop gas_velocity");
+  }
+  f.gas = g;
 }
 
 }  // namespace
@@ -111,7 +166,15 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
           {"liquid_level", 1, "a height (along -gravity)"},
           {"drag_model", 1, "schiller_naumann or di_felice"},
           {"liquid_cross_section", 1, "an area > 0 (m^2)"},
-          {"liquid_emissivity", 1, "a number in [0, 1]"}});
+          {"liquid_emissivity", 1, "a number in [0, 1]"},
+          {"gas_temperature", 1, "a temperature > 0 (K)"},
+          {"gas_heat_transfer_coefficient", 1, "a number >= 0 (W/(m^2 K))"},
+          {"gas_ranz_marshall", 0, ""},
+          {"gas_conductivity", 1, "a number > 0 (W/(m K))"},
+          {"gas_viscosity", 1, "a number > 0 (Pa s)"},
+          {"gas_density", 1, "a number > 0 (kg/m^3)"},
+          {"gas_heat_capacity", 1, "a number > 0 (J/(kg K))"},
+          {"gas_velocity", 1, "(vx,vy,vz)"}});
   cmd::EnableCfdCoupling f;
   f.loc = a.cmdLoc();
   if (c.cfd)
@@ -178,6 +241,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
       c.error(a.at(*t), "liquid_emissivity needs a held fluid temperature: the radiation its surface exchanges would not reach the cells",
               "drop cell_heat_capacity (the fluid is then held at fluid_temperature), or drop liquid_emissivity");
   }
+  readGas(c, a, f);
   f.cellSize = a.number("cell_size", positive());
   if (auto v = a.number("initial_liquid_mass", nonNegative())) f.initialLiquidMass = *v;
   f.cellHeatCapacity = a.number("cell_heat_capacity", positive());

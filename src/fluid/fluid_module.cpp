@@ -36,6 +36,12 @@ void FluidModule::prepareRun(StepContext& ctx) {
       for (int k = 0; k < cells_->grid.count(); ++k)
         cells_->liquid[static_cast<std::size_t>(k)] *= shareBelowLevel(cells_->grid, k, -gravity_ / g, *cfg_.liquidLevel);
     startLiquid_ = totalLiquid(*cells_);
+    refreshPool();
+    if (cfg_.liquidLevel && !pooled_)
+      ctx.log.warn(cfg_.loc.str() + ": liquid_level " + fmtG(*cfg_.liquidLevel) +
+                   " m stands over an empty pool (the cells hold no liquid): nothing below it meets the liquid until melt "
+                   "arrives" + std::string(cfg_.gas ? " (it meets the gas)" : "") +
+                   "; give initial_liquid_mass (kg per cell below the level) for a filled pool");
     if (ctx.comm.rank() == 0) heat_.localBooks().reference += fluid::fluidHeat(*cells_);
     // The particles already submerged lift the level from the first step on.
     updateLevel(s, comm);
@@ -132,6 +138,7 @@ std::optional<thermal::FreeSurface> FluidModule::radiatingSurface() const {
 
 double FluidModule::wettedFraction(const ParticleStore& s, int i) const {
   if (!level_) return 1.0;
+  if (!pooled_) return 0.0;  // a level over an empty pool: nothing below it is liquid
   const double g = gravity_.norm();
   if (!(g > 0)) return 1.0;  // refused at prepareRun by the forces; the level needs gravity
   return fluid::wettedFraction(s.radius()[i], s.x()[i].dot(-gravity_ / g), *level_);
@@ -140,6 +147,8 @@ double FluidModule::wettedFraction(const ParticleStore& s, int i) const {
 double FluidModule::dryFraction(const ParticleStore& s, int i) const {
   return level_ ? 1.0 - wettedFraction(s, i) : 1.0;
 }
+
+void FluidModule::refreshPool() { pooled_ = cells_ ? totalLiquid(*cells_) > 0 : cfg_.initialLiquidMass > 0; }
 
 double FluidModule::temperatureAt(int i) const {
   if (!cells_ || !cells_->evolving()) return cfg_.fluidTemperature;
@@ -192,6 +201,7 @@ void FluidModule::endStep(ParticleStore& s, Comm& comm) {
   }
   allSum(comm.mpi(), deltas_);
   applyDeltas(*cells_, deltas_);
+  refreshPool();
   updateLevel(s, comm.mpi());
   // The exchange with an evolving cell is explicit in the cell temperature: a capacity far
   // below the step's sum of h A dt overshoots. The cells are equal everywhere, so every
@@ -263,6 +273,7 @@ void FluidModule::load(const SavedState& st, int, const SourceLoc& loc) {
   const auto lv = st.fluid.find("liquid_level");
   if (lv != st.fluid.end() && lv->second.size() == 1) level_ = lv->second[0];
   else if (cfg_.liquidLevel && cfg_.levelCrossSection) level_ = liquidOnlyLevel();
+  refreshPool();
   liquidBooked_ = true;  // the restored books hold the initial liquid already
 }
 

@@ -7,7 +7,10 @@
 // evolving fluid temperature the convective heat is an exchange with the cell.
 //
 // The liquid level (liquid_level H, a height along -g): the wetted part of each surface,
-// h / 2r of the cap below the level, is all that exchanges heat with the liquid. With
+// h / 2r of the cap below the level, is all that exchanges heat with the liquid; the rest
+// meets the gas when the deck gives one (gas_temperature ...). While the cells hold no
+// liquid at all the level stands over an empty pool: no surface is wetted (a global value,
+// the same on every rank, refreshed whenever the cells change). With
 // liquid_cross_section A it rises as the cells gain liquid, H + (liquid in the cells - liquid
 // at the start) / (fluid_density A) (melt in minus solidification out), and by the volume of
 // the particles below it over A (liquid_level.hpp). It follows the cells and an exact sum
@@ -39,7 +42,8 @@ class FluidModule final : public Module, public thermal::Surroundings {
   // `gravity` is the scene's, read at each use (a deck may set it after this command).
   FluidModule(const cmd::EnableCfdCoupling& cfg, thermal::HeatModule& heat, const std::array<bool, 3>& periodic,
               const Vec3& gravity)
-      : cfg_(cfg), heat_(heat), periodic_(periodic), gravity_(gravity), level_(cfg.liquidLevel) {}
+      : cfg_(cfg), heat_(heat), periodic_(periodic), gravity_(gravity), level_(cfg.liquidLevel),
+        pooled_(cfg.initialLiquidMass > 0) {}
   std::string name() const override { return "builtin fluid"; }
   // Melting joins with its liquid books and solidification (set once, at set-up).
   void setPhaseChange(thermal::PhaseChange* p) { phase_ = p; }
@@ -81,6 +85,7 @@ class FluidModule final : public Module, public thermal::Surroundings {
   // they submerge (liquid_level.hpp; collective).
   double liquidOnlyLevel() const;
   void updateLevel(const ParticleStore& s, MPI_Comm comm);
+  void refreshPool();
 
   // Refuses (InputError at enable_cfd_coupling) a grid beyond kMaxCells, before it exists,
   // and reports its size; warns when it dwarfs the particles.
@@ -98,6 +103,7 @@ class FluidModule final : public Module, public thermal::Surroundings {
   std::vector<double> convStep_;  // per owned particle: J from the fluid this step
   std::vector<double> demand_;    // per owned particle: kg asked for solidification
   bool liquidBooked_ = false;
+  bool pooled_ = false;  // the cells hold liquid (before they exist: the deck gives some)
   double maxGrowth_ = 0;
 };
 

@@ -20,4 +20,20 @@ double implicitConvectionIncrement(double C, double T, double Q, double hA, doub
   return dt * (Q + hA * (Tf - T)) / (C + dt * hA);
 }
 
+double combinedHA(const ConvectionShares& c) { return c.hALiquid + c.hAGas; }
+
+double combinedTemperature(const ConvectionShares& c) {
+  if (!(c.hAGas > 0)) return c.tLiquid;
+  if (!(c.hALiquid > 0)) return c.tGas;
+  return (c.hALiquid * c.tLiquid + c.hAGas * c.tGas) / (c.hALiquid + c.hAGas);
+}
+
+double gasShare(const ConvectionShares& c, double joules, double dt) {
+  if (!(c.hAGas > 0)) return 0.0;
+  if (!(c.hALiquid > 0)) return joules;
+  const double hA = combinedHA(c);
+  const double held = combinedTemperature(c) - joules / (dt * hA);
+  return dt * c.hAGas * (c.tGas - held);
+}
+
 }  // namespace meltdem::thermal

@@ -1,6 +1,7 @@
 #pragma once
-// Particle-fluid convection : the Ranz-Marshall correlation and the
-// implicit lumped update shared by the uniform model. Pure scalar functions, SI units.
+// Particle-fluid convection : the Ranz-Marshall correlation, the implicit lumped update
+// shared by the uniform model, and a surface split between the liquid and the gas above it.
+// Pure scalar functions, SI units.
 // Sign: the convective heat into a particle is hA (Tf - T), positive when the fluid is hotter.
 namespace meltdem::thermal {
 
@@ -19,5 +20,19 @@ double htcRanzMarshall(double kf, double mu, double rhof, double cf, double slip
 // Unconditionally stable, and for Q = 0 T' never passes Tf. Written as an increment so it
 // stays accurate when dt hA >> C (T' -> Tf + Q/hA without cancellation).
 double implicitConvectionIncrement(double C, double T, double Q, double hA, double Tf, double dt);
+
+// A surface partly in the liquid, partly in the gas: h A and temperature of each part. The
+// internal models see one exchange, hA = hA_l + hA_g towards the hA-weighted temperature,
+// which is exact for a surface at one temperature (the lumped and shell models have one).
+struct ConvectionShares {
+  double hALiquid = 0, tLiquid = 0, hAGas = 0, tGas = 0;
+};
+double combinedHA(const ConvectionShares& c);
+// A part with hA = 0 leaves the other's temperature exactly, so a deck without gas keeps its bits.
+double combinedTemperature(const ConvectionShares& c);
+// The gas's part of the heat `joules` that a step of length dt exchanged with the combined
+// surface: the step held the surface at T* = Tf - joules / (dt hA), and the gas gave
+// dt hA_g (T_g - T*). Exactly 0 without gas and exactly `joules` without liquid.
+double gasShare(const ConvectionShares& c, double joules, double dt);
 
 }  // namespace meltdem::thermal

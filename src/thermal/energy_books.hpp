@@ -12,8 +12,10 @@
 //                     later + changes imposed by `set temperature` - energy of particles lost
 //   radiated        = integral of the heat radiated to walls and the surroundings
 //   wall heat       = the walls' conduction, part of heat_in (reported, not in the balance)
-//   convected       = integral of the convection from the fluid (reported: it is part of
+//   convected       = integral of the convection from the liquid (reported: it is part of
 //                     heat_in for a held fluid, an exchange with the cells for an evolving one)
+//   gas heat        = integral of the convection from the gas above the liquid's level, held
+//                     at its temperature (an infinite reservoir): part of heat_in (reported)
 //   energy_error    = (thermal energy + liquid energy + fluid heat + radiated
 //                      - reference - heat_in) / reference
 //   mass_error      = (particle mass + liquid mass - mass reference) / mass reference
@@ -80,11 +82,13 @@ struct LocalBooks {
   // Radiation's split (reports): to the surroundings (part of radiated), and the heat
   // particles gained net from other particles.
   ExactBook radiatedEnv{kEnergyExponent}, radiatedPairs{kEnergyExponent};
+  ExactBook gasHeat{kEnergyExponent};  // from the gas (part of heatIn)
 };
 
 struct HeatBooks {
   double thermalEnergy = 0, heatIn = 0, reference = 0, radiated = 0, wallHeat = 0, convected = 0;
   double radiatedSurroundings = 0, radiatedPairs = 0;  // reports of radiation's split
+  double gasHeat = 0;                                  // report: the gas's part of heatIn
   double meanT = 0, minT = 0, maxT = 0;
   // Melting (zero without it).
   double particleMass = 0, moltenMass = 0, removedMass = 0, massReference = 0;

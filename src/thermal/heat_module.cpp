@@ -143,23 +143,41 @@ void HeatModule::particleLeaving(const ParticleStore& s, int i) {
   gone_ = true;
 }
 
-double HeatModule::convectionHA(const ParticleStore& s, int i) const {
-  if (!fluid_) return 0;
+ConvectionShares HeatModule::convectionAt(const ParticleStore& s, int i) const {
+  ConvectionShares c;
+  if (!fluid_) return c;
   const double r = s.radius()[i];
-  const double area = 4 * M_PI * r * r * (surroundings_ ? surroundings_->wettedFraction(s, i) : 1.0);
-  if (!(area > 0)) return 0;
-  if (fluid_->htcModel == cmd::HeatTransferCoefficientModel::Constant) return fluid_->heatTransferCoefficient * area;
-  const double slip = (fluid_->fluidVelocity - s.v()[i]).norm();
-  return htcRanzMarshall(fluid_->fluidConductivity, fluid_->fluidViscosity, fluid_->fluidDensity, fluid_->fluidHeatCapacity,
-                         slip, 2 * r) * area;
+  const double wet = surroundings_ ? surroundings_->wettedFraction(s, i) : 1.0;
+  c.tLiquid = surroundings_ ? surroundings_->temperatureAt(i) : 0.0;
+  const double wetArea = 4 * M_PI * r * r * wet;
+  if (wetArea > 0) {
+    if (fluid_->htcModel == cmd::HeatTransferCoefficientModel::Constant) c.hALiquid = fluid_->heatTransferCoefficient * wetArea;
+    else
+      c.hALiquid = htcRanzMarshall(fluid_->fluidConductivity, fluid_->fluidViscosity, fluid_->fluidDensity,
+                                   fluid_->fluidHeatCapacity, (fluid_->fluidVelocity - s.v()[i]).norm(), 2 * r) * wetArea;
+  }
+  if (const auto& g = fluid_->gas; g && wet < 1) {
+    c.tGas = g->temperature;
+    const double dry = 4 * M_PI * r * r * (1.0 - wet);
+    if (g->htcModel == cmd::HeatTransferCoefficientModel::Constant) c.hAGas = g->heatTransferCoefficient * dry;
+    else
+      c.hAGas = htcRanzMarshall(g->conductivity, g->viscosity, g->density, g->heatCapacity, (g->velocity - s.v()[i]).norm(), 2 * r) *
+                dry;
+  }
+  return c;
 }
 
-double HeatModule::fluidTemperatureAt(int i) const { return surroundings_ ? surroundings_->temperatureAt(i) : 0.0; }
+double HeatModule::convectionHA(const ParticleStore& s, int i) const { return combinedHA(convectionAt(s, i)); }
 
-void HeatModule::bookConvection(int i, double joules) {
-  books_.convected += joules;
-  if (surroundings_) surroundings_->bookConvection(i, joules);
-  else books_.heatIn += joules;
+void HeatModule::bookConvection(int i, double joules, const ConvectionShares& c, double dt) {
+  // The gas is held at its temperature: what it gives is heat in, like a wall's.
+  const double gas = gasShare(c, joules, dt);
+  const double liquid = c.hALiquid > 0 ? joules - gas : 0.0;
+  books_.gasHeat += gas;
+  books_.heatIn += gas;
+  books_.convected += liquid;
+  if (surroundings_) surroundings_->bookConvection(i, liquid);
+  else books_.heatIn += liquid;
 }
 
 void HeatModule::prepareRun(StepContext& ctx) {
@@ -400,8 +418,9 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
     for (int i = 0; i < n; ++i) {
       if (s.mass()[i] <= 0) continue;  // melted away in an earlier sub-step; removed below
       const double q = qAll[static_cast<std::size_t>(i)] + (radIn ? radIn[k * static_cast<std::size_t>(i)] : 0.0);
-      const double hA = convectionHA(s, i);
-      const double Tf = fluidTemperatureAt(i);
+      const ConvectionShares cs = convectionAt(s, i);
+      const double hA = combinedHA(cs);
+      const double Tf = combinedTemperature(cs);
       double conv = 0;
       if (!shell()) {
         const UniformStep u = uniformStep(capacity(s, i), T[i], q, hA, Tf, h);
@@ -452,7 +471,7 @@ void HeatModule::integrate(ParticleStore& s, Comm& comm, double dt) {
         // What the other particles gave it, net (radIn is its whole gain: theirs less what it lost).
         booked[2] += h * std::max(0.0, radIn[ki] + radLost[ki]);
       }
-      bookConvection(i, conv);
+      bookConvection(i, conv, cs, h);
     }
   }
   // Remnants below the threshold join the liquid of their cells (before the cells' exchange).
@@ -549,7 +568,7 @@ HeatBooks HeatModule::books(MPI_Comm comm, const ParticleStore& s) const {
   const std::vector<double> v = globalValues(
       comm, {thermal, books_.heatIn, books_.reference, sumT, mass, books_.molten, books_.removedMass, books_.massReference,
              books_.liquidEnergy, books_.removedEnergy, radiated, books_.wallHeat, books_.convected, radiatedEnv,
-             radiatedPairs});
+             radiatedPairs, books_.gasHeat});
   const double g[5] = {v[0], v[1], v[2], v[3], v[10]};
   const double meltG[6] = {v[4], v[5], v[6], v[7], v[8], v[9]};
   double gmn = kInf, gmx = -kInf;
@@ -566,6 +585,7 @@ HeatBooks HeatModule::books(MPI_Comm comm, const ParticleStore& s) const {
   b.convected = v[12];
   b.radiatedSurroundings = v[13];
   b.radiatedPairs = v[14];
+  b.gasHeat = v[15];
   // No particle, no temperature: NaN, written as an empty field in thermo.csv.
   const double none = std::numeric_limits<double>::quiet_NaN();
   b.meanT = gcnt > 0 ? g[3] / gcnt : none;
@@ -620,6 +640,7 @@ void HeatModule::sample(const ParticleStore& s, MPI_Comm comm, ModuleSample& out
   }
   put("wall_heat", b.wallHeat);
   if (fluid_) put("convected", b.convected);
+  if (fluid_) put("gas_heat", b.gasHeat);
   const double lim = lastLimit_;
   out.dtFraction = lim > 0 && lim < 1e300 ? dt_ / lim : 0;
   out.columns.emplace_back("dt_thermal_fraction", out.dtFraction);
@@ -664,13 +685,15 @@ void HeatModule::save(const ParticleStore& s, MPI_Comm comm, SavedState& st) con
 std::vector<const ExactBook*> HeatModule::exactBooks() const {
   return {&books_.heatIn, &books_.reference, &books_.molten,       &books_.removedMass,
           &books_.removedEnergy, &books_.liquidEnergy, &books_.massReference, &books_.radiated,
-          &books_.wallHeat,      &books_.convected,       &books_.radiatedEnv, &books_.radiatedPairs};
+          &books_.wallHeat,      &books_.convected,       &books_.radiatedEnv, &books_.radiatedPairs,
+          &books_.gasHeat};
 }
 
 std::vector<ExactBook*> HeatModule::exactBooks() {
   return {&books_.heatIn, &books_.reference, &books_.molten,       &books_.removedMass,
           &books_.removedEnergy, &books_.liquidEnergy, &books_.massReference, &books_.radiated,
-          &books_.wallHeat,      &books_.convected,       &books_.radiatedEnv, &books_.radiatedPairs};
+          &books_.wallHeat,      &books_.convected,       &books_.radiatedEnv, &books_.radiatedPairs,
+          &books_.gasHeat};
 }
 
 void HeatModule::load(const SavedState& st, int rank, const SourceLoc&) {
@@ -681,12 +704,12 @@ void HeatModule::load(const SavedState& st, int rank, const SourceLoc&) {
   }
   const auto exact = st.ints.find("books_exact");
   const std::vector<ExactBook*> own = exactBooks();
-  // A file from before the report books (wall_heat and convected; the radiation's split)
-  // holds the first 8 or 10: the others then restart from zero (they are reports, not part
-  // of the balance).
+  // A file from before the report books (wall_heat and convected; the radiation's split;
+  // gas_heat) holds the first 8, 10 or 12: the others then restart from zero (they are
+  // reports, not part of the balance).
   const std::size_t held = exact == st.ints.end() ? 0 : exact->second.size() / (kLimbs + 1);
   if (exact != st.ints.end() && exact->second.size() == (kLimbs + 1) * held &&
-      (held == own.size() || held == 10 || held == 8)) {
+      (held == own.size() || held == 12 || held == 10 || held == 8)) {
     // The exact totals go to rank 0, zero elsewhere.
     for (std::size_t j = 0; j < own.size(); ++j) {
       if (rank == 0 && j < held) own[j]->set(fromLimbs(&exact->second[kLimbs * j]), exact->second[kLimbs * held + j] != 0);

@@ -21,6 +21,7 @@
 #include "contact/contact_module.hpp"
 #include "pipeline/module.hpp"
 #include "thermal/conduction_network.hpp"
+#include "thermal/convection.hpp"
 #include "thermal/energy_books.hpp"
 #include "thermal/heat_coupling.hpp"
 #include "thermal/radiation_network.hpp"
@@ -62,7 +63,8 @@ class HeatModule final : public Module {
   int radiationInterval() const { return radInterval_; }
   bool radiationHeld() const { return holding_; }
   // Convection to the builtin fluid (enable_cfd_coupling): h A per particle, A the wetted
-  // surface (Surroundings::wettedFraction of 4 pi r^2).
+  // surface (Surroundings::wettedFraction of 4 pi r^2); with a gas, the rest of the surface
+  // meets the gas (thermal/convection.hpp: ConvectionShares).
   void setConvection(const cmd::EnableCfdCoupling& fluid) { fluid_ = fluid; }
   bool hasPhaseChange() const { return phase_ != nullptr; }
   void disableParticleConduction() { network_.disableParticleConduction(); }
@@ -107,8 +109,8 @@ class HeatModule final : public Module {
   ShellParams shellParams(const ParticleStore& s, int i) const;
   int activeCells(const ParticleStore& s, int i) const;
   double particleEnergy(const ParticleStore& s, int i) const;
-  double convectionHA(const ParticleStore& s, int i) const;
-  double fluidTemperatureAt(int i) const;
+  ConvectionShares convectionAt(const ParticleStore& s, int i) const;
+  double convectionHA(const ParticleStore& s, int i) const;  // liquid and gas together
   double* work() { return work_.data(); }
 
  private:
@@ -123,7 +125,8 @@ class HeatModule final : public Module {
   // conductances radG (nullptr: none), [1] without them, [2] of radiation alone.
   void localLimits(const ParticleStore& s, const double* radG, double limit[3]) const;
   void checkExplicitShells(const ParticleStore& s, MPI_Comm comm, double dt) const;
-  void bookConvection(int i, double joules);
+  // `joules` from the fluid in a (sub-)step dt, split between the gas and the liquid.
+  void bookConvection(int i, double joules, const ConvectionShares& c, double dt);
 
   cmd::EnableHeatTransfer cfg_;
   const ContactModule& contacts_;

@@ -396,6 +396,27 @@ TEST(DeckCommands2, CfdForceKeywords) {
   expectOne(e + "fluid_density 1000 liquid_level x\n", "deck.in:6:104", {"liquid_level"});
 }
 
+// The gas above the level: its temperature and h (or Ranz-Marshall with its properties).
+TEST(DeckCommands2, CfdGasKeywords) {
+  const std::string f = kHeat + "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 10 fluid_density 1000 ";
+  const std::string l = f + "liquid_level 0 ";  // col 106 on
+  expectNone(l + "gas_temperature 900 gas_heat_transfer_coefficient 30\n");
+  expectNone(l + "gas_temperature 900 gas_ranz_marshall gas_conductivity 0.08 gas_viscosity 5e-5 gas_density 0.3 "
+                 "gas_heat_capacity 1200 gas_velocity (0,0,1)\n");
+  expectOne(f + "gas_temperature 900 gas_heat_transfer_coefficient 30\n", "deck.in:6:91",
+            {"no liquid_level is given", "add 'liquid_level H'"});
+  expectOne(l + "gas_temperature 900\n", "deck.in:6:106", {"needs 'gas_heat_transfer_coefficient HG' or 'gas_ranz_marshall"});
+  expectOne(l + "gas_heat_transfer_coefficient 30\n", "deck.in:6:106",
+            {"'gas_heat_transfer_coefficient' does not apply", "add 'gas_temperature TG'"});
+  expectOne(l + "gas_temperature 900 gas_heat_transfer_coefficient 30 gas_density 0.3\n", "deck.in:6:159",
+            {"'gas_density' does not apply to enable_cfd_coupling without 'gas_ranz_marshall'"});
+  expectOne(l + "gas_temperature 900 gas_ranz_marshall gas_conductivity 0.08 gas_viscosity 5e-5 gas_density 0.3\n",
+            "deck.in:6:126", {"'gas_ranz_marshall' needs the keyword 'gas_heat_capacity'"});
+  expectOne(l + "gas_temperature 900 gas_heat_transfer_coefficient 30 gas_ranz_marshall\n", "deck.in:6:159",
+            {"not both"});
+  expectOne(l + "gas_temperature 0 gas_heat_transfer_coefficient 30\n", "deck.in:6:122", {"'gas_temperature' must be > 0"});
+}
+
 TEST(DeckCommands2, CfdBedAndLevelKeywords) {
   const std::string e = kHeat + "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 10 ";  // col 72 on
   const std::string f = e + "fluid_density 1000 ";                                                          // col 91 on

@@ -98,4 +98,22 @@ TEST(ThermalConvection, RanzMarshall) {
   std::printf("Re = %g, Pr = %g, h = %.4f W/m^2K\n", Re, Pr, h);
 }
 
+// A surface split between the liquid and the gas: one exchange towards the hA-weighted
+// temperature, and the gas's part of its heat from the temperature the step held.
+TEST(ThermalConvection, LiquidAndGasShares) {
+  const ConvectionShares both{3.0, 1200, 1.0, 900};
+  EXPECT_EQ(combinedHA(both), 4.0);
+  EXPECT_EQ(combinedTemperature(both), 1125.0);
+  // Held at T* = 1000 K over dt = 0.5 s: the liquid gives 0.5 * 3 * 200, the gas 0.5 * 1 * (-100).
+  const double joules = 0.5 * 4.0 * (1125.0 - 1000.0);
+  EXPECT_NEAR(gasShare(both, joules, 0.5), -50.0, 1e-12);
+  // Without gas or without liquid the other's values pass through exactly.
+  const ConvectionShares liquid{3.0, 1200.1, 0.0, 900};
+  const ConvectionShares gas{0.0, 1200, 0.7, 900.3};
+  EXPECT_EQ(combinedTemperature(liquid), 1200.1);
+  EXPECT_EQ(combinedTemperature(gas), 900.3);
+  EXPECT_EQ(gasShare(liquid, 12.3, 0.1), 0.0);
+  EXPECT_EQ(gasShare(gas, 12.3, 0.1), 12.3);
+}
+
 }  // namespace

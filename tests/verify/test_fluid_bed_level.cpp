@@ -129,7 +129,7 @@ TEST(FluidBed, DiFeliceTerminalVelocityAtKnownSolidFraction) {
 
 namespace {
 
-// Fixed spheres (no motion) of radius r in a liquid at level 0; z0 their centres.
+// Fixed spheres (no motion) of radius r in a liquid at level 0 (1 g per cell below it); z0 their centres.
 std::string heatDeck(double r, const std::string& spheres, const std::string& melting, const std::string& level,
                      double dt, long steps) {
   char buf[4096];
@@ -140,7 +140,7 @@ std::string heatDeck(double r, const std::string& spheres, const std::string& me
                 "coefficientFriction 0.5 thermalConductivity 2.2 thermalCapacity 2100 latentHeat 334000 Tmelt 273.15\n"
                 "enable_heat_transfer initial_particle_temperature 263 id heat\n"
                 "%s"
-                "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 500 fluid_density 1000 %s\n"
+                "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 500 fluid_density 1000 initial_liquid_mass 1e-3 %s\n"
                 "enable_gravity direction (0,0,-1) magnitude 9.81\n"
                 "particle_template id s material ice radius %.17g\n"
                 "%s"

@@ -1,0 +1,136 @@
+// Gas above, melt below (enable_cfd_coupling ... gas_temperature TG gas_heat_transfer_coefficient HG),
+// against answers computed here, outside the code:
+//   Lumped sphere in one medium: a fixed sphere (uniform model, h constant) relaxes as
+//     T = Tm + (T0 - Tm) exp(-k t), k = h A / (m c), Tm and h of the medium it is in: the gas
+//     above the level, the melt below it. Backward Euler's decay factor per step, 1 / (1 + dt k),
+//     differs from exp(-dt k) by dt k^2 / 2 per unit time, so its error relative to the change
+//     so far, T - T0, is at most dt k / 2 at any time (x e^-x / (1 - e^-x) <= 1): 5e-4 at
+//     dt k = 1e-3. Tolerance 0.5 % of T - T0, ten times that bound.
+//   Cut by the level: the centre at the level, half the surface in each medium: the same
+//     closed form with h A = (h_l + h_g) A / 2 towards (h_l T_l + h_g T_g) / (h_l + h_g); the
+//     gas's book is the integral of (h_g A / 2)(T_g - T) over the closed form.
+//   Books: the gas's heat is heat in (the gas is held, an infinite reservoir): heat_in =
+//     convected (liquid) + gas_heat, and the energy error stays below 1e-12.
+//   Empty pool: with no liquid in the cells (initial_liquid_mass 0) a sphere below the level
+//     meets no liquid: the liquid's book is 0 J exactly; with a gas it relaxes towards the gas.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "support/deck_runner.hpp"
+
+using namespace meltdem;
+
+namespace {
+
+constexpr double kR = 0.01, kRho = 7800, kC = 500, kT0 = 300;
+constexpr double kTl = 1200, kHl = 2000;  // the melt
+constexpr double kTg = 900, kHg = 400;    // the gas
+const double kMass = kRho * 4.0 / 3.0 * M_PI * kR * kR * kR;
+const double kArea = 4 * M_PI * kR * kR;
+
+// Fixed steel spheres of 10 mm in a pool with its level at z = 0; `fluid` ends the
+// enable_cfd_coupling line, `melting` (a line or empty) comes before it.
+std::string deck(const std::string& spheres, const std::string& fluid, const std::string& melting, double dt, long steps) {
+  char buf[4096];
+  std::snprintf(buf, sizeof buf,
+                "simulation_domain low (-0.1,-0.1,-0.1) high (0.1,0.1,0.1)\n"
+                "materials {steel}\n"
+                "material_properties steel density %g youngsModulus 2e8 poissonsRatio 0.3 coefficientRestitution 0.5 "
+                "coefficientFriction 0.5 thermalConductivity 40 thermalCapacity %g latentHeat 270000 Tmelt 1800\n"
+                "enable_heat_transfer initial_particle_temperature %g id heat\n"
+                "%s"
+                "enable_cfd_coupling fluid_temperature %g heat_transfer_coefficient %g fluid_density 7000 cell_size 0.05 "
+                "liquid_level 0 %s\n"
+                "enable_gravity direction (0,0,-1) magnitude 9.81\n"
+                "particle_template id s material steel radius %g\n"
+                "%s"
+                "simulation_timestep %.17g\n"
+                "simulate time_steps %ld\n",
+                kRho, kC, kT0, melting.c_str(), kTl, kHl, fluid.c_str(), kR, spheres.c_str(), dt, steps);
+  return buf;
+}
+
+const std::string kGas = "gas_temperature 900 gas_heat_transfer_coefficient 400";
+
+double relaxed(double Tm, double k, double t) { return Tm + (kT0 - Tm) * std::exp(-k * t); }
+
+}  // namespace
+
+// Sphere 0 above the level in the gas, 1 below it in the melt, 2 cut by it at its centre.
+TEST(FluidGas, GasAboveMeltBelowAgainstTheLumpedClosedForm) {
+  const double kg = kHg * kArea / (kMass * kC), kl = kHl * kArea / (kMass * kC);
+  const double kCut = 0.5 * (kl + kg), Tcut = (kHl * kTl + kHg * kTg) / (kHl + kHg);
+  const double dt = 1e-3 / kl;  // dt k <= 1e-3 for every sphere
+  const long steps = static_cast<long>(std::ceil(3 / kg / dt));
+  const std::string spheres =
+      "create_particle template s position (0,0,0.05) fixed yes\n"
+      "create_particle template s position (0,0,-0.05) fixed yes\n"
+      "create_particle template s position (0.05,0,0) fixed yes\n";
+  double worst[3] = {0, 0, 0};
+  auto sim = testsupport::runDeck(
+      deck(spheres, "initial_liquid_mass 1 " + kGas, "", dt, steps), [&](const Simulation& s) {
+        const ParticleStore& p = s.particles();
+        const double* T = p.col<double>(p.registry().find("temperature"));
+        const double t = s.time();
+        for (int i = 0; i < p.nOwned(); ++i) {
+          const double z = p.x()[i].z();
+          const std::size_t id = z > 0 ? 0 : z < 0 ? 1 : 2;
+          const double expected = id == 0 ? relaxed(kTg, kg, t) : id == 1 ? relaxed(kTl, kl, t) : relaxed(Tcut, kCut, t);
+          if (t * std::min(kg, kl) > 1e-2) worst[id] = std::max(worst[id], std::abs(T[i] - expected) / std::abs(expected - kT0));
+        }
+      });
+  const double t = sim->time();
+  // The gas gave sphere 0 its whole gain, and sphere 2 the integral of hg A/2 (Tg - T).
+  const double T0end = relaxed(kTg, kg, t);
+  const double gasCut = kMass * kC * (T0end - kT0) +
+           0.5 * kHg * kArea * ((kTg - Tcut) * t + (kT0 - Tcut) * -(1 - std::exp(-kCut * t)) / kCut);
+  const HeatBooks b = sim->heatBooks();
+  std::printf("gas above (k %.4g 1/s): worst |T - closed form| %.2e of T - T0; melt below (k %.4g): %.2e; cut by the level: "
+              "%.2e (bound dt k / 2 = %.1e)\n", kg, worst[0], kl, worst[1], worst[2], 0.5 * dt * kl);
+  std::printf("books after %.4g s: heat_in %.10g J = convected %.10g J + gas %.10g J (closed form of the gas %.10g J, "
+              "%.2e), energy error %.2e\n", t, b.heatIn, b.convected, b.gasHeat, gasCut, std::abs(b.gasHeat - gasCut) / gasCut,
+              b.energyError());
+  for (double w : worst) EXPECT_LT(w, 5e-3);
+  EXPECT_NEAR(b.heatIn, b.convected + b.gasHeat, 1e-12 * b.heatIn);
+  EXPECT_LT(std::abs(b.gasHeat - gasCut) / gasCut, 5e-3);
+  EXPECT_GT(b.gasHeat, 0);
+  EXPECT_LT(std::abs(b.energyError()), 1e-12);
+}
+
+// A level over an empty pool (initial_liquid_mass 0, melting on, as in a kiln deck): the
+// sphere below it meets no liquid. Without a gas it keeps T0 exactly; with one it relaxes
+// towards the gas. Either way the liquid's book gets 0 J exactly.
+TEST(FluidGas, LevelOverAnEmptyPoolConvectsNothingAsLiquid) {
+  const double kg = kHg * kArea / (kMass * kC);
+  const double dt = 1e-3 / kg;
+  const long steps = 2000;
+  const std::string sphere = "create_particle template s position (0,0,-0.05) fixed yes\n";
+  const std::string melting = "enable_particle_melting minimum_radius 1e-4\n";
+  for (const bool gas : {false, true}) {
+    double worst = 0;
+    auto sim = testsupport::runDeck(deck(sphere, gas ? kGas : "", melting, dt, steps), [&](const Simulation& s) {
+      const ParticleStore& p = s.particles();
+      const double T = p.col<double>(p.registry().find("temperature"))[0];
+      worst = std::max(worst, gas ? std::abs(T - relaxed(kTg, kg, s.time())) / (relaxed(kTg, kg, s.time()) - kT0)
+                                  : std::abs(T - kT0));
+    });
+    const HeatBooks b = sim->heatBooks();
+    std::printf("empty pool, %s: convected %.17g J, gas %.10g J, heat_in %.10g J, worst %s %.2e, energy error %.2e, "
+                "mass error %.2e\n", gas ? "gas above" : "no gas", b.convected, b.gasHeat, b.heatIn,
+                gas ? "|T - closed form| / (T - T0)" : "|T - T0| (K)", worst, b.energyError(), b.massError());
+    EXPECT_EQ(b.convected, 0.0);
+    EXPECT_EQ(b.liquidMass, 0.0);
+    EXPECT_LT(std::abs(b.energyError()), 1e-12);
+    if (gas) {
+      EXPECT_LT(worst, 5e-3);
+      EXPECT_EQ(b.heatIn, b.gasHeat);
+    } else {
+      EXPECT_EQ(worst, 0.0);
+      EXPECT_EQ(b.heatIn, 0.0);
+    }
+  }
+}
