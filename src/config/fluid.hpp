@@ -46,7 +46,7 @@ struct EnableCfdCoupling {
   DragModel dragModel = DragModel::SchillerNaumann;
   std::optional<double> liquidLevel;         // height along -gravity; unset: liquid everywhere
   std::optional<double> levelCrossSection;   // m^2: the level rises by the melt's volume / A
-  std::optional<double> cellSize;            // default: 4 largest particle diameters
+  std::optional<double> cellSize;            // default: 4 largest diameters, of the particles present or to come
   double initialLiquidMass = 0;              // kg per cell
   std::optional<double> cellHeatCapacity;    // J/K per cell: fluid temperature evolves; unset = held
   // With radiation: the free surface at liquidLevel radiates as a grey surface of this

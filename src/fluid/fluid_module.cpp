@@ -20,10 +20,10 @@ void FluidModule::prepareRun(StepContext& ctx) {
     const Vec3 lo = d.lo(), hi = d.hi();
     double dx = cfg_.cellSize.value_or(0);
     if (dx <= 0) {
-      double rmax = 0, g = 0;
+      double rmax = radiusToCome_, g = 0;
       for (int i = 0; i < s.nOwned(); ++i) rmax = std::max(rmax, s.radius()[i]);
       MPI_Allreduce(&rmax, &g, 1, MPI_DOUBLE, MPI_MAX, comm);
-      // Four largest diameters; without particles one cell spans the domain.
+      // Four largest diameters, of the particles present or to come; with neither one cell spans the domain.
       dx = g > 0 ? 8 * g : (hi - lo).maxCoeff();
     }
     checkGridSize(ctx, lo, hi, dx);

@@ -1,6 +1,7 @@
 #pragma once
 // The builtin liquid (enable_cfd_coupling model builtin) as a module: its cells (fluid_cells.hpp),
-// built before the first step (cell_size, or 4 largest particle diameters, over the domain),
+// built before the first step (cell_size, or 4 largest particle diameters of the particles
+// present or still to come from rate insertions, over the domain),
 // and the thermal::Surroundings the heat update sees: the liquid's temperature at each
 // particle, the convective heat exchanged with it, the melt it receives and the liquid that
 // solidifies on cold particles. Molten mass enters the cell where it melted; with an
@@ -50,6 +51,9 @@ class FluidModule final : public Module, public thermal::Surroundings {
   const FluidCells* cells() const { return cells_ ? &*cells_ : nullptr; }
   // The free surface's height along -g now; unset: liquid everywhere.
   std::optional<double> level() const { return level_; }
+  // The largest radius of the particles rate insertions will still charge (the step loop
+  // sets it before each run): the default cell size counts them.
+  void setRadiusToCome(double r) { radiusToCome_ = r; }
 
   // Module hooks.
   void prepareRun(StepContext& ctx) override;
@@ -104,6 +108,7 @@ class FluidModule final : public Module, public thermal::Surroundings {
   std::vector<double> demand_;    // per owned particle: kg asked for solidification
   bool liquidBooked_ = false;
   bool pooled_ = false;  // the cells hold liquid (before they exist: the deck gives some)
+  double radiusToCome_ = 0;
   double maxGrowth_ = 0;
 };
 

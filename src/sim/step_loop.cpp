@@ -39,9 +39,13 @@ void StepLoop::prepareRun(const SourceLoc& loc) {
   // The skin is fixed once (it decides when rebuilds happen, and so when periodic
   // coordinates wrap): melting radii must not change it between simulate commands. Its
   // default is half the largest radius, of the particles present or still to be charged.
-  double rmax = sc_.maxRadius();
+  double toCome = 0;
   for (const auto& m : sc_.modules)
-    for (const Module::ParticleToCome& p : m->particlesToCome()) rmax = std::max(rmax, p.radius);
+    for (const Module::ParticleToCome& p : m->particlesToCome()) toCome = std::max(toCome, p.radius);
+  const double rmax = std::max(sc_.maxRadius(), toCome);
+#if MELTDEM_THERMAL
+  if (sc_.fluid) sc_.fluid->setRadiusToCome(toCome);
+#endif
   if (set.skin) sc_.skinUsed = *set.skin;
   else if (sc_.skinUsed <= 0) sc_.skinUsed = rmax > 0 ? 0.5 * rmax : 1e-3;
   checkSkinFits(rmax);

@@ -13,6 +13,8 @@
 //     convected (liquid) + gas_heat, and the energy error stays below 1e-12.
 //   Empty pool: with no liquid in the cells (initial_liquid_mass 0) a sphere below the level
 //     meets no liquid: the liquid's book is 0 J exactly; with a gas it relaxes towards the gas.
+//   Default cell size: 4 largest diameters of the particles present or to come; a deck that
+//     starts empty and charges pieces of radius r by a rate insertion gets cells of 8 r.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -133,4 +135,34 @@ TEST(FluidGas, LevelOverAnEmptyPoolConvectsNothingAsLiquid) {
       EXPECT_EQ(b.heatIn, 0.0);
     }
   }
+}
+
+// No particle at the first simulate; a rate insertion charges pieces of 6 mm radius: the
+// default cell is 4 of their diameters, 48 mm (it was the whole domain, 0.2 m).
+TEST(FluidGas, DeckThatStartsEmptyGetsCellsFromItsTemplates) {
+  const double r = 0.006;
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "simulation_domain low (-0.1,-0.1,-0.1) high (0.1,0.1,0.1)\n"
+                "materials {steel}\n"
+                "material_properties steel density 7800 youngsModulus 2e8 poissonsRatio 0.3 coefficientRestitution 0.5 "
+                "coefficientFriction 0.5 thermalConductivity 40 thermalCapacity 500\n"
+                "enable_heat_transfer initial_particle_temperature 300 id heat\n"
+                "enable_cfd_coupling fluid_temperature 1200 heat_transfer_coefficient 100\n"
+                "particle_template id small material steel radius 0.004\n"
+                "particle_template id big material steel radius %g\n"
+                "particle_distribution id mix templates {small,big} fractions {0.5,0.5}\n"
+                "region id top type block low (-0.08,-0.08,0.02) high (0.08,0.08,0.08)\n"
+                "insertion mode rate_in_region id charge region top particle_distribution mix particle_rate 1000 "
+                "insert_every_time 0.001 end_time 0.003\n"
+                "simulation_timestep 2e-5\n"
+                "simulate time_steps 200\n",
+                r);
+  auto sim = testsupport::runDeck(buf);
+  const fluid::FluidCells* cells = sim->fluid()->cells();
+  ASSERT_NE(cells, nullptr);
+  std::printf("empty start: %lld particles charged, cell size %.6g m (8 r = %.6g m), %d cells\n",
+              static_cast<long long>(sim->insertions().at(0)->inserted()), cells->grid.dx, 8 * r, cells->grid.count());
+  EXPECT_EQ(cells->grid.dx, 8 * r);
+  EXPECT_GT(sim->insertions().at(0)->inserted(), 0);
 }
