@@ -2,10 +2,10 @@
 """Sensitivity of the steel-scrap scene's total melting time to the shell count and the time step.
 
     scripts/verify/scene_sensitivity.py [--binary build/release/meltdem] [--scale 0.1]
-        [--shells 3 5 10 20] [--dts 1e-4 2e-4] [--out verification/scene_sensitivity.csv]
+        [--shells 3 5 10 20] [--dt 6e-5] [--dts 3e-5 6e-5] [--out verification/scene_sensitivity.csv]
 
 Runs inputs/scrap_charge.in at --var scale (one rank, log every 0.05 s) for each shell count
-at dt = 2e-4 s and for each time step at 5 shells, and reads from each thermo.csv the time
+at the deck's step (--dt, 6e-5 s) and for each time step of --dts at 5 shells, and reads from each thermo.csv the time
 the last piece is gone and the time half the final molten mass has melted (t50). The finest
 run (most shells, smallest dt) is the reference of the differences; every row also gives the
 run's wall time, so error stands against cost as in the rest of verification/REPORT.md.
@@ -45,10 +45,11 @@ def main():
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "release", "meltdem"))
     ap.add_argument("--scale", type=float, default=0.1)
     ap.add_argument("--shells", type=int, nargs="+", default=[3, 5, 10, 20])
-    ap.add_argument("--dts", type=float, nargs="+", default=[1e-4, 2e-4])
+    ap.add_argument("--dt", type=float, default=6e-5, help="the step of the shell rows (the deck's)")
+    ap.add_argument("--dts", type=float, nargs="+", default=[3e-5, 6e-5])
     ap.add_argument("--out", default=os.path.join(ROOT, "verification", "scene_sensitivity.csv"))
     a = ap.parse_args()
-    cases = [(s, 2e-4) for s in a.shells] + [(5, dt) for dt in a.dts if dt != 2e-4]
+    cases = [(s, a.dt) for s in a.shells] + [(5, dt) for dt in a.dts if dt != a.dt]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for k, (s, dt) in enumerate(cases):
@@ -56,13 +57,13 @@ def main():
             print(f"shells {s:3d} dt {dt:g}: last piece gone {r['t_gone']:.2f} s, t50 {r['t50']:.2f} s, "
                   f"molten {r['molten_kg']:.4f} kg, wall {r['wall_s']:.1f} s", flush=True)
             rows.append(r)
-    ref_s = max(rows, key=lambda r: (r["shells"], -r["dt"]) if r["dt"] == 2e-4 else (-1, 0))
+    ref_s = max(rows, key=lambda r: (r["shells"], -r["dt"]) if r["dt"] == a.dt else (-1, 0))
     ref_dt = min((r for r in rows if r["shells"] == 5), key=lambda r: r["dt"])
     with open(a.out, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["shells", "dt_s", "t_gone_s", "t50_s", "molten_kg", "wall_s", "t50_vs_finest_rel"])
         for r in rows:
-            ref = ref_dt if r["shells"] == 5 and r["dt"] != 2e-4 else ref_s
+            ref = ref_dt if r["shells"] == 5 and r["dt"] != a.dt else ref_s
             w.writerow([r["shells"], r["dt"], r["t_gone"], r["t50"], r["molten_kg"], r["wall_s"],
                         (r["t50"] - ref["t50"]) / ref["t50"]])
     print(f"-> {a.out}")
