@@ -132,7 +132,7 @@ void FluidModule::sample(const ParticleStore&, MPI_Comm, ModuleSample& out) cons
 
 std::optional<thermal::FreeSurface> FluidModule::radiatingSurface() const {
   const double g = gravity_.norm();
-  if (!cfg_.liquidEmissivity || !level_ || !(g > 0)) return std::nullopt;
+  if (!cfg_.liquidEmissivity || !level_ || !(g > 0) || !pooled_) return std::nullopt;  // an empty pool is dark
   return thermal::FreeSurface{-gravity_ / g, *level_, cfg_.fluidTemperature, *cfg_.liquidEmissivity};
 }
 

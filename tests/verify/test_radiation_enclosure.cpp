@@ -336,7 +336,7 @@ TEST(RadiationEnclosure, LiquidSurfaceRadiatesAtItsTemperature) {
   const std::string deck =
       head(-a, a, 1.0, "400 enable_radiation yes surroundings_temperature 400 radiation_rays 16384") +
       fmt("enable_cfd_coupling fluid_temperature %g heat_transfer_coefficient 1000 fluid_density 7000 liquid_level 0 "
-          "liquid_emissivity %g\n",
+          "initial_liquid_mass 1 liquid_emissivity %g\n",
           Tl, el) +
       fmt("enable_gravity\ncreate_particle template p position (0,0,%g) fixed yes\n", h) +
       "simulation_timestep 1e-3\nsimulate time_steps 1\n";
@@ -351,4 +351,8 @@ TEST(RadiationEnclosure, LiquidSurfaceRadiatesAtItsTemperature) {
   std::string dark = deck;
   dark.erase(dark.find(" liquid_emissivity"), std::string(" liquid_emissivity 0.3").size());
   EXPECT_EQ(temperatureOf(*testsupport::runDeck(dark)), T0);
+  // Over an empty pool (no liquid in the cells) there is no surface to radiate either.
+  std::string empty = deck;
+  empty.erase(empty.find(" initial_liquid_mass"), std::string(" initial_liquid_mass 1").size());
+  EXPECT_EQ(temperatureOf(*testsupport::runDeck(empty)), T0);
 }
