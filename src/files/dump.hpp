@@ -32,4 +32,11 @@ DumpRecord writeDump(MPI_Comm comm, const std::string& dir, std::int64_t step, d
                      const ParticleStore& store, const std::vector<std::string>& fields,
                      const std::vector<DumpRecord>& history);
 
+// Rank 0 only (plain reads, no MPI). The records of the dumps DIR/particles_STEP.h5 with
+// STEP <= upToStep, in step order, as writeDump returned them: what a resumed run's index
+// lists before its own dumps. A file that cannot be read as a dump is left out (ParaView
+// could not read it either). The fields keep the order of `fields` (the requested ones),
+// the others follow by name.
+std::vector<DumpRecord> readDumpHistory(const std::string& dir, std::int64_t upToStep, const std::vector<std::string>& fields);
+
 }  // namespace meltdem::io

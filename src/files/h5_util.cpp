@@ -208,6 +208,17 @@ bool readAttr(hid_t obj, const char* name, std::int64_t& value) {
   return true;
 }
 
+bool readAttr(hid_t obj, const char* name, double& value) {
+  if (H5Aexists(obj, name) <= 0) return false;
+  Id a(checkId(H5Aopen(obj, name, H5P_DEFAULT), std::string("cannot open attribute ") + name));
+  Id t(checkId(H5Aget_type(a), "H5Aget_type"));
+  Id space(checkId(H5Aget_space(a), "H5Aget_space"));
+  if (H5Tget_class(t) != H5T_FLOAT || H5Sget_simple_extent_npoints(space) != 1)
+    throw Error(std::string("attribute ") + name + " is not a single number");
+  checkOk(H5Aread(a, H5T_NATIVE_DOUBLE, &value), std::string("cannot read attribute ") + name);
+  return true;
+}
+
 bool readAttr(hid_t obj, const char* name, std::string& value) {
   if (H5Aexists(obj, name) <= 0) return false;
   Id a(checkId(H5Aopen(obj, name, H5P_DEFAULT), std::string("cannot open attribute ") + name));

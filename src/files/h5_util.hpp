@@ -109,6 +109,7 @@ void writeAttr(hid_t obj, const char* name, const std::string& value);
 // Reads an attribute; false when absent, Error when present with the wrong class.
 bool readAttr(hid_t obj, const char* name, std::int64_t& value);
 bool readAttr(hid_t obj, const char* name, std::string& value);
+bool readAttr(hid_t obj, const char* name, double& value);
 
 // Fixed-length string dataset (scalar) for `length` characters; written by `writer` only
 // (the others take part in the collective write selecting nothing).

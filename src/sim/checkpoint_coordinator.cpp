@@ -260,9 +260,39 @@ void CheckpointCoordinator::dumpNow() {
   checkOutputs();
   // writeDump creates the folder, and a failure there ends every rank with its name.
   const std::string dir = outPath(sc_.settings.output->folder);
+  if (resumedAtStep_ >= 0) readEarlierDumps(dir);
+  // A dump at a step the history already has (the checkpoint's own) takes its place.
+  while (!dumps_.empty() && dumps_.back().step >= sc_.step) dumps_.pop_back();
+  for (auto& frames : meshFrames_)
+    while (!frames.empty() && frames.back().step >= sc_.step) frames.pop_back();
   dumps_.push_back(io::writeDump(sc_.mpi, dir, sc_.step, sc_.time, sc_.store, sc_.settings.output->particleProperties, dumps_));
   dumpMeshes(dir, sc_.time);
   lastDumpStep_ = sc_.step;
+}
+
+void CheckpointCoordinator::readEarlierDumps(const std::string& dir) {
+  // Rank 0 writes the indexes; the others keep no history. The dumps past the checkpoint's
+  // step were written after it and are left out (the resumed run writes its own).
+  if (sc_.rank == 0) {
+    dumps_ = io::readDumpHistory(dir, resumedAtStep_, sc_.settings.output->particleProperties);
+    // A mesh's motion is a function of time alone: its earlier frames are those of the
+    // earlier dumps' times.
+    const WallList& walls = sc_.settings.walls;
+    meshFrames_.assign(walls.size(), {});
+    for (std::size_t k = 0; k < walls.size(); ++k)
+      if (const auto* mesh = dynamic_cast<const MeshWall*>(walls[k].get()))
+        for (const io::DumpRecord& r : dumps_) meshFrames_[k].push_back(meshFrame(*mesh, r.time, r.step));
+  }
+  resumedAtStep_ = -1;
+}
+
+io::MeshFrame CheckpointCoordinator::meshFrame(const MeshWall& mesh, double time, std::int64_t step) {
+  const MeshPose pose = mesh.pose(time);
+  io::MeshFrame f;
+  f.time = time;
+  f.step = step;
+  for (const Vec3& v : mesh.mesh().vertices) f.vertices.push_back(pose.toWorld(v));
+  return f;
 }
 
 void CheckpointCoordinator::dumpMeshes(const std::string& dir, double time) {
@@ -274,12 +304,7 @@ void CheckpointCoordinator::dumpMeshes(const std::string& dir, double time) {
     for (std::size_t k = 0; k < walls.size() && err.empty(); ++k) {
       const auto* mesh = dynamic_cast<const MeshWall*>(walls[k].get());
       if (!mesh) continue;
-      const MeshPose pose = mesh->pose(time);
-      io::MeshFrame f;
-      f.time = time;
-      f.step = sc_.step;
-      for (const Vec3& v : mesh->mesh().vertices) f.vertices.push_back(pose.toWorld(v));
-      meshFrames_[k].push_back(std::move(f));
+      meshFrames_[k].push_back(meshFrame(*mesh, time, sc_.step));
       err = io::writeTextAtomically(dir + "/mesh_" + mesh->name() + ".xdmf",
                                     io::meshXdmf(mesh->name(), mesh->mesh().triangles, meshFrames_[k]));
     }

@@ -19,6 +19,7 @@
 namespace meltdem {
 
 class StepLoop;
+class MeshWall;
 
 // Where the deck's execution stands (a resume replays the deck up to it).
 struct DeckPosition {
@@ -38,6 +39,9 @@ class CheckpointCoordinator {
   void writeNamedRestart(const std::string& path);
   // Replaces the (empty) particle set by the checkpoint's (collective; InputError at loc).
   void loadRestart(const std::string& path, const SourceLoc& loc);
+  // meltdem resume, once the checkpoint is loaded: the first dump lists the dumps the
+  // interrupted run wrote up to the checkpoint's step in its indexes, as the straight run's do.
+  void continueDumpsOfCheckpoint() { resumedAtStep_ = sc_.step; }
   // Checkpoints and dumps that are due after the step just done.
   void periodicOutputs();
   // A simulate's first and last states are dumped too (the first when due, the last always),
@@ -67,6 +71,7 @@ class CheckpointCoordinator {
   std::set<std::string> namedFiles_;  // written by write_restart
   std::vector<io::DumpRecord> dumps_;
   std::int64_t lastDumpStep_ = -1;
+  std::int64_t resumedAtStep_ = -1;  // >= 0 until the first dump of a resume read the earlier ones
   bool dumping() const;
   void dumpIfDue();
   // Every value of a checkpoint just read, against the deck (collective; InputError at loc).
@@ -74,6 +79,8 @@ class CheckpointCoordinator {
   void dumpNow();
   std::vector<std::vector<io::MeshFrame>> meshFrames_;  // per wall (empty: not a mesh), rank 0
   void dumpMeshes(const std::string& dir, double time);
+  void readEarlierDumps(const std::string& dir);
+  static io::MeshFrame meshFrame(const MeshWall& mesh, double time, std::int64_t step);
 };
 
 }  // namespace meltdem

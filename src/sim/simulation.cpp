@@ -96,6 +96,7 @@ void Simulation::run() {
     const SourceLoc at{opts_.resumeFrom, 0, 0};
     ensureDomain(at);
     checkpoints_.loadRestart(opts_.resumeFrom, at);
+    checkpoints_.continueDumpsOfCheckpoint();
     if (opts_.resumeUntilTime && !(*opts_.resumeUntilTime >= sc_.time)) {
       char b[256];
       std::snprintf(b, sizeof b, "--until-time %.9g s is before the checkpoint's time %.9g s: there is nothing to run", *opts_.resumeUntilTime,

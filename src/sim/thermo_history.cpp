@@ -20,7 +20,23 @@ std::vector<std::string> fields(const std::string& line) {
 }
 }  // namespace
 
-ThermoHistory keepThermoRowsUpTo(const std::string& path, const std::string& header, std::int64_t lastStep, bool rewritten) {
+ThermoFile thermoFileAt(const std::string& outDir, std::int64_t step) {
+  ThermoFile best{"thermo.csv", 0, false};
+  std::error_code ec;
+  best.exists = std::filesystem::is_regular_file(std::filesystem::path(outDir) / best.name, ec);
+  for (std::filesystem::directory_iterator it(outDir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.size() <= 11 || n.rfind("thermo_", 0) != 0 || n.substr(n.size() - 4) != ".csv") continue;
+    const std::string digits = n.substr(7, n.size() - 11);
+    if (digits.empty() || digits.size() > 18 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::int64_t from = std::stoll(digits);
+    if (from <= step && (from > best.from || !best.exists)) best = {n, from, true};
+  }
+  return best;
+}
+
+ThermoHistory keepThermoRowsUpTo(const std::string& path, const std::string& header, std::int64_t lastStep, bool rewritten,
+                                 const std::string& marker) {
   ThermoHistory h;
   std::ifstream in(path, std::ios::binary);
   if (!in) return h;
@@ -54,11 +70,12 @@ ThermoHistory keepThermoRowsUpTo(const std::string& path, const std::string& hea
   }
   in.close();
   if (rewritten && lastRowAt != std::string::npos) kept.resize(lastRowAt);
+  kept += marker + "\n";
   const std::string tmp = path + ".resume_tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << kept;
-    out.flush();
+    out.close();
     if (!out) {
       std::remove(tmp.c_str());
       h.error = "cannot write " + tmp;

@@ -42,21 +42,33 @@ void ThermoLog::openColumns() {
   // thermo_STEP.csv.
   std::string failure;
   if (opts_.writeFiles && sc_.rank == 0 && columns_ != csvColumns_) {
-    const std::string name = csvColumns_.empty() ? "thermo.csv" : "thermo_" + std::to_string(sc_.step) + ".csv";
-    const std::string path = (std::filesystem::path(opts_.outDir) / name).string();
     std::string header;
     for (const auto& col : columns_) header += (header.empty() ? "" : ",") + col;
-    // The first CSV of a resume continues the interrupted run's, cut back to the checkpoint.
+    std::string name = csvColumns_.empty() ? "thermo.csv" : "thermo_" + std::to_string(sc_.step) + ".csv";
+    // The first CSV of a resume continues the one the interrupted run was writing at the
+    // checkpoint, cut back to it. Had that file other columns (the checkpoint was taken
+    // before a change at its step), the change opens its own file, as it did in that run.
     ThermoHistory history;
-    if (csvColumns_.empty() && !opts_.resumedFrom.empty()) history = keepThermoRowsUpTo(path, header, sc_.step, schedule.due(sc_.time, sc_.dt));
-    if (!history.error.empty()) failure = history.error + ": check the output folder (--out)";
-    csv_ = std::make_unique<std::ofstream>(path, history.kept ? std::ios::app : std::ios::trunc);
-    if (history.kept) *csv_ << "# resumed from " << opts_.resumedFrom << " at step " << sc_.step << "\n";
-    else *csv_ << header << "\n";
-    csv_->flush();
-    if (!*csv_ && failure.empty()) failure = "cannot write " + path + ": check the output folder (--out)";
-    if (history.kept) sc_.log.info(name + " continues from the checkpoint's step " + std::to_string(sc_.step));
-    if (!csvColumns_.empty()) sc_.log.info("the log columns changed: " + name + " continues thermo.csv from step " + std::to_string(sc_.step));
+    if (csvColumns_.empty() && !opts_.resumedFrom.empty()) {
+      const ThermoFile at = thermoFileAt(opts_.outDir, sc_.step);
+      name = at.name;
+      const std::string marker = "# resumed from " + opts_.resumedFrom + " at step " + std::to_string(sc_.step);
+      if (at.exists)
+        history = keepThermoRowsUpTo((std::filesystem::path(opts_.outDir) / name).string(), header, sc_.step,
+                                     schedule.due(sc_.time, sc_.dt), marker);
+      if (at.exists && !history.kept && at.from < sc_.step) name = "thermo_" + std::to_string(sc_.step) + ".csv";
+    }
+    const std::string path = (std::filesystem::path(opts_.outDir) / name).string();
+    if (!history.error.empty()) {
+      failure = history.error + ": check the output folder (--out)";
+    } else {
+      csv_ = std::make_unique<std::ofstream>(path, history.kept ? std::ios::app : std::ios::trunc);
+      if (!history.kept) *csv_ << header << "\n";
+      csv_->flush();
+      if (!*csv_) failure = "cannot write " + path + ": check the output folder (--out)";
+      if (history.kept) sc_.log.info(name + " continues from the checkpoint's step " + std::to_string(sc_.step));
+      else if (name != "thermo.csv") sc_.log.info("the log columns changed: " + name + " continues the log from step " + std::to_string(sc_.step));
+    }
     csvColumns_ = columns_;
   }
   failEverywhere(sc_.mpi, !failure.empty(), failure);

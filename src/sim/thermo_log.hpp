@@ -3,8 +3,8 @@
 // end of each simulate) to thermo.csv and the terminal, with the columns of status_style
 // (config/thermo_columns.hpp) plus every column the modules always log. When the columns
 // change between simulate commands, thermo.csv is continued by thermo_STEP.csv. A resume
-// into the same --out keeps thermo.csv's rows up to the checkpoint and appends after a
-// "# resumed from FILE at step S" line (thermo_history.hpp). Also the
+// into the same --out keeps the rows up to the checkpoint of the CSV written at its step and
+// appends after a "# resumed from FILE at step S" line (thermo_history.hpp). Also the
 // per-simulate run records of summary.json (steps, wall time, particle-steps per second).
 #include <fstream>
 #include <memory>
