@@ -67,6 +67,10 @@ void CheckpointCoordinator::writeRestart(const std::string& path) {
   // The deck's folder and the files it read, absolute: a resume from any folder finds the
   // same files (and notices one edited since), and so does a resume of this file's resume.
   st.deck = io::sourcesHeader(deck_.folder, deck_.files) + deck_.resolvedText;
+  if (sc_.rank == 0) {
+    sc_.outputs.add(path + ".tmp");
+    sc_.outputs.add(path);
+  }
   io::writeCheckpoint(sc_.mpi, path, sc_.store, records, st);
   sc_.log.info("step " + std::to_string(sc_.step) + ": checkpoint " + path + " (" + std::to_string(sc_.globalCount()) + " particles)");
 }
@@ -263,6 +267,9 @@ void CheckpointCoordinator::dumpNow() {
   if (resumedAtStep_ >= 0) readEarlierDumps(dir);
   // A dump at a step the history already has (the checkpoint's own) takes its place.
   while (!dumps_.empty() && dumps_.back().step >= sc_.step) dumps_.pop_back();
+  if (sc_.rank == 0)
+    for (const std::string& f : {"particles_" + std::to_string(sc_.step) + ".h5", std::string("particles.xdmf.tmp"), std::string("particles.xdmf")})
+      sc_.outputs.add(dir + "/" + f);
   for (auto& frames : meshFrames_)
     while (!frames.empty() && frames.back().step >= sc_.step) frames.pop_back();
   dumps_.push_back(io::writeDump(sc_.mpi, dir, sc_.step, sc_.time, sc_.store, sc_.settings.output->particleProperties, dumps_));
@@ -305,6 +312,8 @@ void CheckpointCoordinator::dumpMeshes(const std::string& dir, double time) {
       const auto* mesh = dynamic_cast<const MeshWall*>(walls[k].get());
       if (!mesh) continue;
       meshFrames_[k].push_back(meshFrame(*mesh, time, sc_.step));
+      sc_.outputs.add(dir + "/mesh_" + mesh->name() + ".xdmf.tmp");
+      sc_.outputs.add(dir + "/mesh_" + mesh->name() + ".xdmf");
       err = io::writeTextAtomically(dir + "/mesh_" + mesh->name() + ".xdmf",
                                     io::meshXdmf(mesh->name(), mesh->mesh().triangles, meshFrames_[k]));
     }

@@ -16,6 +16,7 @@
 #include "contact/contact_module.hpp"
 #include "core/features.hpp"
 #include "core/log.hpp"
+#include "files/output_manifest.hpp"
 #include "insertion/rate_insertion_module.hpp"
 #include "insertion/region.hpp"
 #include "integrate/gravity.hpp"
@@ -78,6 +79,7 @@ struct Scene {
   int rank = 0, nranks = 1;
   Log log;
   SceneSettings settings;
+  io::OutputManifest outputs;  // rank 0 writing files: what this run writes into --out
 
   // Particles and their neighbourhood.
   ParticleStore store;

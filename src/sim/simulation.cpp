@@ -35,7 +35,14 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
     if (!busy.empty()) {
       failure = "the output folder '" + opts_.outDir + "' is in use: " + busy +
                 "; wait for that run to end, or give this one another --out";
-    } else {
+    } else if (!ec) {
+      // A new run first removes what the folder's last run wrote; a resume continues it.
+      failure = sc_.outputs.open(opts_.outDir, opts_.resumeFrom.empty(), filesTheDeckReads(), removedOutputs_);
+      if (!failure.empty()) failure += ": check that --out is a folder you can write to";
+      sc_.outputs.add((std::filesystem::path(opts_.outDir) / "deck.resolved").string());
+      sc_.outputs.add((std::filesystem::path(opts_.outDir) / "meltdem.log").string());
+    }
+    if (busy.empty() && failure.empty()) {
       std::ofstream resolved(std::filesystem::path(opts_.outDir) / "deck.resolved");
       resolved << deck_.resolvedText;
       resolved.flush();
@@ -50,9 +57,20 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
     if (failure.empty() && !opts_.resumeFrom.empty()) Transcript::line("# resumed from " + opts_.resumeFrom);
   }
   failEverywhere(sc_.mpi, !failure.empty(), failure);
+  if (removedOutputs_ > 0)
+    sc_.log.info("removed the " + std::to_string(removedOutputs_) + " file(s) the earlier run in " + opts_.outDir + " wrote (listed in its " +
+                 io::kManifestName + ")");
 }
 
 Simulation::~Simulation() = default;
+
+std::vector<std::string> Simulation::filesTheDeckReads() const {
+  std::vector<std::string> files;
+  for (const io::SourceFile& f : deck_.files) files.push_back(f.path);
+  for (const cmd::Command& c : deck_.commands)
+    if (const auto* r = std::get_if<cmd::ReadRestart>(&c)) files.push_back(r->file);
+  return files;
+}
 
 void Simulation::run() {
   // meltdem resume: replay the stored deck's setup up to the command that was running,
@@ -204,6 +222,9 @@ void Simulation::writeSummary() {
   }
   bool failed = false;
   if (opts_.writeFiles && sc_.rank == 0) {
+    if (!sc_.outputs.problem().empty())
+      sc_.log.warn(sc_.outputs.problem() + ": a new run into this folder will not remove that file; delete it by hand then");
+    sc_.outputs.add((std::filesystem::path(opts_.outDir) / "summary.json").string());
     std::ofstream js(std::filesystem::path(opts_.outDir) / "summary.json");
     js << summary_.toJson();
     js.flush();

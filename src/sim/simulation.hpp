@@ -104,11 +104,14 @@ class Simulation {
   void enableFluid(const cmd::EnableCfdCoupling& c);
   void setProperty(const cmd::SetParticleProperty& c);
   void writeSummary();
+  // Absolute or as given: the deck's files and read_restart checkpoints (a new run's clean-up keeps them).
+  std::vector<std::string> filesTheDeckReads() const;
   // Rate insertions' explicit insert_every_time against the step (InputError at the command).
   void checkPulseIntervals() const;
 
   io::Deck deck_;
   io::FolderLock outLock_;  // rank 0 writing files: --out is this run's until it ends
+  int removedOutputs_ = 0;   // files of the folder's earlier run removed at the start
   std::vector<std::pair<SourceLoc, double>> pulseIntervals_;  // rate insertions: where, insert_every_time
   RunOptions opts_;
   Scene sc_;

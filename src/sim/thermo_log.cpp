@@ -53,6 +53,7 @@ void ThermoLog::openColumns() {
       const ThermoFile at = thermoFileAt(opts_.outDir, sc_.step);
       name = at.name;
       const std::string marker = "# resumed from " + opts_.resumedFrom + " at step " + std::to_string(sc_.step);
+      sc_.outputs.add((std::filesystem::path(opts_.outDir) / (name + ".resume_tmp")).string());
       if (at.exists)
         history = keepThermoRowsUpTo((std::filesystem::path(opts_.outDir) / name).string(), header, sc_.step,
                                      schedule.due(sc_.time, sc_.dt), marker);
@@ -62,6 +63,7 @@ void ThermoLog::openColumns() {
     if (!history.error.empty()) {
       failure = history.error + ": check the output folder (--out)";
     } else {
+      sc_.outputs.add(path);
       csv_ = std::make_unique<std::ofstream>(path, history.kept ? std::ios::app : std::ios::trunc);
       if (!history.kept) *csv_ << header << "\n";
       csv_->flush();

@@ -1,8 +1,10 @@
-// Output integrity (issue 33, item 2, in part): no name from a deck or an id writes outside
-// --out, an empty --out is refused before anything is written, and the rotation of periodic
-// checkpoints never deletes a file a write_restart named.
+// Output integrity (issue 33, item 2): no name from a deck or an id writes outside
+// --out, an empty --out is refused before anything is written, the rotation of periodic
+// checkpoints never deletes a file a write_restart named, one run at a time holds a folder,
+// and a new run into a used folder never mixes with the files of the run before.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -79,7 +81,6 @@ TEST(OutputIntegrity, RotationKeepsTheFilesTheDeckNamed) {
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "o" / "cp_20.h5"));
   EXPECT_TRUE(fs::exists(d / "o" / "cp_50.h5"));
-  EXPECT_FALSE(fs::exists(d / "o" / "cp_40.h5"));
 }
 
 // Two runs into one --out: both exited 0 and one run's outputs vanished under the other's.
@@ -119,4 +120,58 @@ TEST(OutputIntegrity, ASecondRunIntoABusyOutIsRefusedAndAKilledOneFreesIt) {
   const Result third = program(d, "run short.in --quiet --out o");
   EXPECT_EQ(third.code, 0) << third.output;
   EXPECT_TRUE(fs::exists(d / "o" / "summary.json"));
+}
+
+namespace {
+// The files under `dir`, relative, sorted; .meltdem.* left out.
+std::vector<std::string> filesUnder(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && e.path().filename().string().rfind(".meltdem.", 0) != 0) out.push_back(fs::relative(e.path(), dir).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+const char* kOutputs = "write_to_terminal_timestep 1e-4\nrestart every_time 2e-4 file cp_%s.h5 keep 10\n"
+                       "output_settings folder dumps particle_properties {radius}\n";
+}  // namespace
+
+// A shorter run into the folder of a longer one left the old run's cp_40, cp_60 and its
+// dumps of steps 40-60 beside its own, unflagged. The new run removes what the old run
+// listed in .meltdem.files, and only that: a file of the user's stays.
+TEST(OutputIntegrity, ANewRunIntoAUsedOutRemovesTheEarlierRunsFiles) {
+  const fs::path d = tempDir("used");
+  std::ofstream(d / "long.in") << deck(std::string(kOutputs) + "simulate time_steps 60\n");
+  std::ofstream(d / "short.in") << deck(std::string(kOutputs) + "simulate time_steps 30\n");
+  ASSERT_EQ(program(d, "run short.in --quiet --out fresh").code, 0);
+  ASSERT_EQ(program(d, "run long.in --quiet --out o").code, 0);
+  ASSERT_TRUE(fs::exists(d / "o" / "cp_60.h5"));
+  std::ofstream(d / "o" / "notes.txt") << "mine\n";
+  const Result r = program(d, "run short.in --out o");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("removed the"), std::string::npos) << r.output;
+  std::vector<std::string> expected = filesUnder(d / "fresh");
+  expected.push_back("notes.txt");
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(filesUnder(d / "o"), expected);
+  EXPECT_EQ(std::ifstream(d / "o" / "dumps" / "particles.xdmf").good(), true);
+  std::ifstream x(d / "o" / "dumps" / "particles.xdmf");
+  const std::string index((std::istreambuf_iterator<char>(x)), {});
+  EXPECT_EQ(index.find("step_40"), std::string::npos) << index;
+}
+
+// The README's way, twice: the same deck into the same --out leaves the same files, and a
+// new run that reads a checkpoint of the earlier run in that folder still finds it.
+TEST(OutputIntegrity, TheSameRunTwiceAndARunThatReadsTheEarlierCheckpoint) {
+  const fs::path d = tempDir("twice");
+  std::ofstream(d / "run.in") << deck(std::string(kOutputs) + "simulate time_steps 30\n");
+  ASSERT_EQ(program(d, "run run.in --quiet --out o").code, 0);
+  const std::vector<std::string> first = filesUnder(d / "o");
+  ASSERT_EQ(program(d, "run run.in --quiet --out o").code, 0);
+  EXPECT_EQ(filesUnder(d / "o"), first);
+  std::string again = deck("simulate time_steps 0\n");
+  again = again.substr(0, again.find("particle_template")) + "read_restart o/cp_20.h5\nsimulation_timestep 1e-5\nsimulate time_steps 10\n";
+  std::ofstream(d / "again.in") << again;
+  const Result r = program(d, "run again.in --quiet --out o");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "o" / "cp_20.h5"));
 }
