@@ -1,6 +1,7 @@
 #include "deck/deck_reader.hpp"
 
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 
@@ -133,7 +134,35 @@ DeckReader::Substituted DeckReader::substitute(const LogicalLine& in) {
   return s;
 }
 
+const std::string* DeckReader::fileText(const std::string& path, std::string& why) {
+  const std::string key = canonicalKey(path);
+  if (const auto it = texts_.find(key); it != texts_.end()) return &it->second;
+  std::string text;
+  if (!readWholeFile(path, text, why)) return nullptr;
+  return &texts_.emplace(key, std::move(text)).first->second;
+}
+
+double DeckReader::expansionOf(const std::string& path, int depth) {
+  const std::string key = canonicalKey(path);
+  if (const auto it = expansion_.find(key); it != expansion_.end()) return it->second;
+  std::string why;
+  const std::string* text = fileText(path, why);
+  if (!text || depth > kMaxIncludeDepth) return 1;  // reported where it is included
+  expansion_[key] = 1;                              // a cycle: reported where it closes
+  double lines = 0;
+  for (const LogicalLine& l : splitLogicalLines(*text, path)) {
+    lines += 1;
+    std::size_t pos = 0;
+    if (nextWord(l.text, pos).text != "include") continue;
+    const Word file = nextWord(l.text, pos);
+    if (!file.text.empty() && file.text.find("${") == std::string_view::npos)
+      lines += expansionOf(resolvePath(folderOf(path), std::string(file.text)), depth + 1);
+  }
+  return expansion_[key] = lines;
+}
+
 void DeckReader::handleLine(const LogicalLine& raw, const std::string& dir) {
+  linesRead_ += 1;
   Substituted sub = substitute(raw);
   const LogicalLine& line = sub.line;
   std::size_t pos = 0;
@@ -231,10 +260,20 @@ void DeckReader::handleInclude(const LogicalLine& line, const std::string& dir) 
                    "a deck may not include itself, directly or through other files");
       return;
     }
-  std::string text, why;
-  if (!readWholeFile(path, text, why)) {
+  std::string why;
+  const std::string* read = fileText(path, why);
+  if (!read) {
     diags_.error(at, "cannot include " + shown(path) + ": " + why,
                  "include paths are relative to the folder of the including file");
+    return;
+  }
+  const std::string& text = *read;
+  if (const double lines = expansionOf(path, static_cast<int>(includeStack_.size())); linesRead_ + lines > kMaxDeckLines) {
+    char b[256];
+    std::snprintf(b, sizeof b, "%.3g lines with its includes; the deck would expand to about %.3g lines, more than the %.0e a deck may have",
+                  lines, linesRead_ + lines, kMaxDeckLines);
+    diags_.error(at, "include " + shown(path) + " expands to " + b,
+                 "an include named many times over, level after level, multiplies: include each file once and repeat commands in it");
     return;
   }
   noteSourceFile(deck_.files, path, contentHash(text));

@@ -3,6 +3,7 @@
 // keeps the variables, substitutes ${NAME}, and hands every command line to its parser.
 // Contract: it only reports (into the DiagSink), never throws except TooManyErrors; the
 // public functions in deck.cpp turn the collected diagnostics into one InputError.
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -17,6 +18,9 @@
 namespace meltdem::io {
 
 inline constexpr int kMaxIncludeDepth = 32;
+// The logical lines a deck may expand to with its includes: a fan-out of includes (a file
+// naming another twice, n levels deep: 2^n lines) is refused before it is expanded.
+inline constexpr double kMaxDeckLines = 1e6;
 
 class DeckReader {
  public:
@@ -41,6 +45,12 @@ class DeckReader {
   void handleCommand(const LogicalLine& line, const std::string& dir, bool ok);
   // Every identifier of `text` counts as a use (expressions name variables bare).
   void noteNamesIn(std::string_view text);
+  // The text of `path`, read once however often it is included (nullptr and `why` when it
+  // cannot be read).
+  const std::string* fileText(const std::string& path, std::string& why);
+  // The logical lines `path` expands to with the includes it names literally (one named
+  // through ${} counts as one line), counted without expanding; a cycle counts once.
+  double expansionOf(const std::string& path, int depth);
 
 
   DiagSink& diags_;
@@ -53,6 +63,9 @@ class DeckReader {
   std::set<std::string, std::less<>> deckNames_;
   std::vector<std::string> includeStack_;  // canonical paths of the files being read
   std::size_t commandLines_ = 0;
+  double linesRead_ = 0;  // logical lines handled so far, includes expanded
+  std::map<std::string, std::string> texts_;  // canonical path -> the file's text
+  std::map<std::string, double> expansion_;   // canonical path -> expansionOf
 };
 
 }  // namespace meltdem::io

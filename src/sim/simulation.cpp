@@ -251,6 +251,25 @@ void Simulation::checkPulseIntervals() const {
                   kMaxPulsesPerStep);
     throw InputError(loc, b, h);
   }
+  // Without the overlap check a full region does not end a pulse: it places all it owes, so
+  // its size is the memory it takes.
+  constexpr double kMaxPulseParticles = 1e7;
+  double rowBytes = 0;  // what one particle holds
+  const FieldRegistry& reg = sc_.store.registry();
+  for (FieldId k = 0; k < reg.size(); ++k) rowBytes += static_cast<double>(reg.info(k).bytesPerParticle());
+  for (const PulseSize& p : uncheckedPulses_) {
+    const double every = p.every > 0 ? p.every : 1000 * dt;
+    const double pieces = p.piecesPerSecond * every;
+    if (pieces <= kMaxPulseParticles) continue;
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "with check_overlap no a pulse places all it owes: %.3g particles every %.4g s (about %.3g GB), more than the %.0e a pulse "
+                  "may place",
+                  pieces, every, pieces * rowBytes / 1e9, kMaxPulseParticles);
+    char h[200];
+    std::snprintf(h, sizeof h, "lower the rate or insert_every_time to place at most %.0e particles a pulse, or set check_overlap yes", kMaxPulseParticles);
+    throw InputError(p.loc, b, h);
+  }
 }
 
 void Simulation::simulate(const cmd::Simulate& c) {

@@ -106,13 +106,20 @@ class Simulation {
   void writeSummary();
   // Absolute or as given: the deck's files and read_restart checkpoints (a new run's clean-up keeps them).
   std::vector<std::string> filesTheDeckReads() const;
-  // Rate insertions' explicit insert_every_time against the step (InputError at the command).
+  // Rate insertions' explicit insert_every_time against the step, and the particles one pulse
+  // without an overlap check places (InputError at the command).
   void checkPulseIntervals() const;
 
   io::Deck deck_;
   io::FolderLock outLock_;  // rank 0 writing files: --out is this run's until it ends
   int removedOutputs_ = 0;   // files of the folder's earlier run removed at the start
   std::vector<std::pair<SourceLoc, double>> pulseIntervals_;  // rate insertions: where, insert_every_time
+  struct PulseSize {
+    SourceLoc loc;
+    double every = 0;            // insert_every_time (0: 1000 steps)
+    double piecesPerSecond = 0;  // particles per second at the rate (by the lightest template for a mass rate)
+  };
+  std::vector<PulseSize> uncheckedPulses_;  // rate insertions with check_overlap no
   RunOptions opts_;
   Scene sc_;
   RunGuards guards_;

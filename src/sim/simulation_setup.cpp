@@ -17,6 +17,7 @@
 #include "thermal/radiation_module.hpp"
 #endif
 #include "insertion/insertion.hpp"
+#include "insertion/rate_pulse.hpp"
 #include "walls/mesh_wall.hpp"
 #include "walls/primitive_wall.hpp"
 #include "walls/stl_file.hpp"
@@ -454,6 +455,11 @@ void Simulation::insertByRate(const cmd::RateInsertion& c) {
   cmd::RateInsertion cfg = c;
   if (cfg.startTime < 0) cfg.startTime = sc_.time;  // not given: from now on
   if (c.everyTime > 0) pulseIntervals_.emplace_back(c.loc, c.everyTime);
+  if (!c.checkOverlap) {
+    double lightest = 1e300;
+    for (const InsertTemplate& t : templates) lightest = std::min(lightest, templateMass(t));
+    uncheckedPulses_.push_back({c.loc, c.everyTime, c.massRate ? c.rate / lightest : c.rate});
+  }
   auto m = std::make_unique<RateInsertionModule>(cfg, region, std::move(templates), *dist, S.walls, S.domain->low,
                                                  S.domain->high, S.periodic, std::move(initialise));
   sc_.insertions.push_back(sc_.add(std::move(m)));

@@ -77,3 +77,41 @@ TEST(BoundedInput, ABomCsvIsReadAndAStrayByteInAnAsciiStlIsNamed) {
   EXPECT_NE(stl.output.find("stl.in:9:1: error: mesh h: "), std::string::npos) << stl.output;
   EXPECT_NE(stl.output.find("stray.stl:6:18: ASCII STL holds a byte 0x01 that is not text"), std::string::npos) << stl.output;
 }
+
+// Thirty files, each naming the next twice, expand to 1.6e9 lines: the parser expanded them
+// until it was killed, `check` too. Refused at the include that would expand them, with
+// the estimate, before a line of them is expanded.
+TEST(BoundedInput, AnIncludeFanOutIsRefusedAtItsLineWithTheEstimate) {
+  const fs::path d = tempDir("fanout");
+  for (int k = 0; k < 29; ++k)
+    std::ofstream(d / ("l" + std::to_string(k) + ".in")) << "include l" << k + 1 << ".in\ninclude l" << k + 1 << ".in\n";
+  std::ofstream(d / "l29.in") << "simulation_timestep 1e-5\n";
+  std::ofstream(d / "run.in") << withLine9("include l0.in");
+  for (const std::string& how : {std::string("check "), std::string("run ")}) {
+    const Result r = program(how + (d / "run.in").string() + (how == "run " ? " --quiet --out " + (d / "o").string() : ""));
+    EXPECT_EQ(r.code, 1) << how << "\n" << r.output;
+    EXPECT_NE(r.output.find("run.in:9:9: error: include"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("expands to 1.61e+09 lines with its includes"), std::string::npos) << r.output;
+  }
+  // The same files three levels deep are read as before.
+  std::ofstream(d / "l3.in") << "# the end of the chain\n";
+  std::ofstream(d / "ok.in") << withLine9("include l0.in");
+  const Result ok = program("check " + (d / "ok.in").string());
+  EXPECT_EQ(ok.code, 0) << ok.output;
+}
+
+// A rate insertion with check_overlap no places all a pulse owes, however full the region:
+// 1e9 particles at step 1 (gigabytes, then bad_alloc). Refused before step 1, by `check`
+// too, with the count and the memory.
+TEST(BoundedInput, AnUncheckedRateInsertionOfAHugePulseIsRefusedBeforeStepOne) {
+  const fs::path d = tempDir("pulse");
+  std::ofstream(d / "run.in") << withLine9(
+      "insertion mode rate_in_region id I region fill particle_distribution d particle_rate 1e9 insert_every_time 1 check_overlap no");
+  for (const std::string& how : {std::string("check "), std::string("run ")}) {
+    const Result r = program(how + (d / "run.in").string() + (how == "run " ? " --quiet --out " + (d / "o").string() : ""));
+    EXPECT_EQ(r.code, 1) << how << "\n" << r.output;
+    EXPECT_NE(r.output.find("run.in:9:1: error: with check_overlap no a pulse places all it owes: 1e+09 particles every 1 s"),
+              std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("or set check_overlap yes"), std::string::npos) << r.output;
+  }
+}

@@ -78,16 +78,14 @@ TEST(SignalPhases, AClosedStdoutEndsTheRunWithItsCheckpoint) {
   expectInterrupted(d / "o", r);
 }
 
-// A deck whose includes fan out to 32^6 lines takes hours to read: SIGTERM during that
-// set-up ends it after the deadline (exit 2, the message says no checkpoint was written).
+// Packing 400,000 beads takes about 9 s before step 1 (an include fan-out, the earlier
+// long set-up, is refused before it is read): SIGTERM during that set-up ends it after the
+// deadline (exit 2, the message says no checkpoint was written).
 TEST(SignalPhases, TermDuringALongSetUpIsHonoured) {
   const fs::path d = tempDir("setup");
-  std::ofstream(d / "l6.in") << "# a leaf\n";
-  for (int level = 5; level >= 0; --level) {
-    std::ofstream f(d / ("l" + std::to_string(level) + ".in"));
-    for (int k = 0; k < 32; ++k) f << "include l" << level + 1 << ".in\n";
-  }
-  std::ofstream(d / "run.in") << "include l0.in\n" << meltdem::testsupport::packedBedDeck(10, "simulate time_steps 10\n");
+  std::string deck = meltdem::testsupport::packedBedDeck(400000, "simulate time_steps 10\n");
+  for (const char* high : {"high (0.02,0.02,0.03)", "high (0.02,0.02,0.03)"}) deck.replace(deck.find(high), std::string(high).size(), "high (0.2,0.2,0.2)");
+  std::ofstream(d / "run.in") << deck;
   const Result r = bash("MELTDEM_SIGNAL_GRACE_S=1 " + meltdem::testsupport::meltdemBinary() + " run " + (d / "run.in").string() +
                         " --quiet --out " + (d / "o").string() + " & P=$!; sleep 2; kill -TERM $P; wait $P; echo rc=$?");
   EXPECT_NE(r.output.find("rc=2"), std::string::npos) << r.output;
