@@ -18,5 +18,13 @@ inline constexpr double kMaxModulus = 1e15;
 inline constexpr double kMaxSpeed = 299792458.0;
 // Angular speed (optically levitated nanospheres spin at about 6e9 rad/s).
 inline constexpr double kMaxAngularSpeed = 1e10;
+// A mass given directly (a fluid cell's liquid; the Earth is 6e24 kg): at most what
+// kMaxDensity x kMaxLength^3 allows, so the mass books stay finite.
+inline constexpr double kMaxMass = 1e27;
+// Temperatures (the core of the Sun is 1.6e7 K): T^4 of radiation stays finite.
+inline constexpr double kMaxTemperature = 1e9;
+// Particle ids: the ids meltdem numbers after the largest one given stay below INT64_MAX
+// (and apart from the contact histories' markers).
+inline constexpr long long kMaxParticleId = 1LL << 62;
 
 }  // namespace meltdem::limits

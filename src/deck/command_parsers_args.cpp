@@ -37,6 +37,8 @@ Range densityRange() { return upTo(limits::kMaxDensity, "kg/m^3"); }
 Range modulusRange() { return upTo(limits::kMaxModulus, "Pa"); }
 Range speedRange() { return symmetric(limits::kMaxSpeed, "m/s (the speed of light)"); }
 Range angularSpeedRange() { return symmetric(limits::kMaxAngularSpeed, "rad/s"); }
+Range massRange() { return Range{0, limits::kMaxMass, false, false, "in [0, " + formatNumber(limits::kMaxMass) + "] kg", kPhysicalWhy}; }
+Range temperatureRange() { return upTo(limits::kMaxTemperature, "K"); }
 
 namespace {
 

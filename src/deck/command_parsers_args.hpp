@@ -41,6 +41,8 @@ Range densityRange();        // (0, kMaxDensity]
 Range modulusRange();        // (0, kMaxModulus]
 Range speedRange();          // |v| <= kMaxSpeed per component
 Range angularSpeedRange();   // |w| <= kMaxAngularSpeed per component
+Range massRange();           // [0, kMaxMass]
+Range temperatureRange();    // (0, kMaxTemperature]
 
 struct KeySpec {
   std::string_view name;

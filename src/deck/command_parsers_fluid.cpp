@@ -78,7 +78,7 @@ void parseSet(ParseContext& c, const CommandLine& cl) {
   if (source && !temp) {
     s.property = cmd::ParticleProperty::HeatSource;
     if (auto v = a.number("heat_source", anyNumber())) s.value = *v;
-  } else if (auto v = a.number("temperature", positive())) {
+  } else if (auto v = a.number("temperature", temperatureRange())) {
     s.value = *v;
   }
   if (const Token* t = a.value("region")) {
@@ -119,7 +119,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
   needHeat(c, f.loc, "enable_cfd_coupling");
   a.choice("model", {"builtin"});
   a.require("fluid_temperature");
-  if (auto v = a.number("fluid_temperature", positive())) f.fluidTemperature = *v;
+  if (auto v = a.number("fluid_temperature", temperatureRange())) f.fluidTemperature = *v;
 
   const Token* htc = a.keyToken("heat_transfer_coefficient");
   const Token* ranz = a.keyToken("ranz_marshall");
@@ -179,7 +179,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
               "drop cell_heat_capacity (the fluid is then held at fluid_temperature), or drop liquid_emissivity");
   }
   f.cellSize = a.number("cell_size", positive());
-  if (auto v = a.number("initial_liquid_mass", nonNegative())) f.initialLiquidMass = *v;
+  if (auto v = a.number("initial_liquid_mass", massRange())) f.initialLiquidMass = *v;
   f.cellHeatCapacity = a.number("cell_heat_capacity", positive());
   if (!ranz && !a.mistyped("ranz_marshall") && a.has("fluid_heat_capacity")) {
     const Token* fhc = a.keyToken("fluid_heat_capacity");

@@ -100,7 +100,7 @@ void parsePrimitiveWall(ParseContext& c, const CommandLine& cl) {
   } else if (!a.has("material")) {
     needBefore(c, a, c.materials, "materials", "materials {NAME,...}");
   }
-  w.temperature = a.number("temperature", positive());
+  w.temperature = a.number("temperature", temperatureRange());
   const auto type = a.choice("type", {"plane", "cylinder"});
   if (!type) {
     c.out.emplace_back(std::move(w));
@@ -182,7 +182,7 @@ void parseMeshWall(ParseContext& c, const CommandLine& cl) {
     if (rot[2]->text != "angle") a.unexpected(*rot[2], "'rotate' takes: axis (ax,ay,az) angle DEG");
     else if (auto deg = a.numberOf(*rot[3], "rotation angle", anyNumber())) w.rotationDegrees = *deg;
   }
-  w.temperature = a.number("temperature", positive());
+  w.temperature = a.number("temperature", temperatureRange());
   c.out.emplace_back(std::move(w));
 }
 

@@ -39,7 +39,7 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
   // The module reads every material's thermal properties when it is built.
   needBefore(c, a, c.materials, "materials", "materials {NAME,...}");
   a.require("initial_particle_temperature");
-  const auto t0 = a.number("initial_particle_temperature", positive());
+  const auto t0 = a.number("initial_particle_temperature", temperatureRange());
   if (t0) h.initialParticleTemperature = *t0;
   const Token* idTok = a.value("id");
   if (idTok) {
@@ -86,7 +86,7 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
   if (auto m = a.choice("conduction_model", {"batchelor", "liggghts"}))
     h.conductionModel = *m == 0 ? cmd::ConductionModel::Batchelor : cmd::ConductionModel::Liggghts;
   if (auto y = a.yesNo("area_correction")) h.areaCorrection = *y;
-  h.maximumParticleTemperature = a.number("maximum_particle_temperature", positive());
+  h.maximumParticleTemperature = a.number("maximum_particle_temperature", temperatureRange());
   if (t0 && h.maximumParticleTemperature && !(*h.maximumParticleTemperature > *t0)) {
     c.error(a.at(*a.value("maximum_particle_temperature")),
             "'maximum_particle_temperature' " + formatNumber(*h.maximumParticleTemperature) +

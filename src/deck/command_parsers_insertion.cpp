@@ -113,7 +113,7 @@ void parseRateInsertion(ParseContext& c, const CommandLine& cl) {
         c.error(a.at(*a.keyToken("set_particle_property_scalar")),
                 "set_particle_property_scalar temperature needs enable_heat_transfer before this insertion",
                 "move enable_heat_transfer above this line, or drop the temperature");
-      else if (auto T = a.numberOf(*prop[1], "temperature", positive()))
+      else if (auto T = a.numberOf(*prop[1], "temperature", temperatureRange()))
         ins.temperature = *T;
     }
   }

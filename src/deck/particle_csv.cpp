@@ -111,6 +111,11 @@ std::vector<cmd::ReadParticles::Row> parseParticleCsv(std::string_view text,
         if (r.status != NumStatus::Ok || r.value < 0) {
           diags.error(at(lineNo, c.col), "expected a non-negative integer id in column 'id', got " + shown(c.text));
           ok = false;
+        } else if (r.value > limits::kMaxParticleId) {
+          diags.error(at(lineNo, c.col), "particle id " + std::to_string(r.value) + " is above the largest id a file may give, 2^62 = " +
+                                             std::to_string(limits::kMaxParticleId),
+                      "number the particles from 1 (the ids later particles get follow the largest), or leave the id column out");
+          ok = false;
         } else if (auto [it, fresh] = idLine.emplace(r.value, lineNo); !fresh) {
           diags.error(at(lineNo, c.col), "duplicate particle id " + std::to_string(r.value),
                       "first used on line " + std::to_string(it->second));

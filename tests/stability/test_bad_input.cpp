@@ -74,7 +74,7 @@ const BadCase kCases[] = {
     {"absurd gravity", 0, "", "enable_gravity magnitude 1e300", 10, "Hertz contact time"},
     {"a billion shells", 0, "", "enable_heat_transfer initial_particle_temperature 300 internal_temperature_model shell "
                                 "number_of_shells 1000000000", 11, "number_of_shells"},
-    {"negative temperature", 0, "", "enable_heat_transfer initial_particle_temperature -5", 11, "must be > 0"},
+    {"negative temperature", 0, "", "enable_heat_transfer initial_particle_temperature -5", 11, "must be in (0, 1000000000] K"},
     {"NaN temperature", 0, "", "enable_heat_transfer initial_particle_temperature nan", 11, "NaN"},
     {"zero log interval", 0, "", "write_to_terminal_timestep 0", 11, "must be > 0"},
     {"more ranks than exist", -1, "", "processors 100000 1 1", 2, "100000"},

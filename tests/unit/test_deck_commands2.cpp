@@ -308,8 +308,8 @@ TEST(DeckCommands2, SetNeedsHeatTransfer) {
 }
 
 TEST(DeckCommands2, SetValues) {
-  expectOne(kHeat + "set particle_property temperature 0\n", "deck.in:6:35", {"'temperature' must be > 0, got '0'"});
-  expectOne(kHeat + "set particle_property temperature -5\n", "deck.in:6:35", {"'temperature' must be > 0"});
+  expectOne(kHeat + "set particle_property temperature 0\n", "deck.in:6:35", {"'temperature' must be in (0, 1000000000] K, got '0'"});
+  expectOne(kHeat + "set particle_property temperature -5\n", "deck.in:6:35", {"'temperature' must be in (0, 1000000000] K"});
   expectOne(kHeat + "set particle_property heat_source inf\n", "deck.in:6:35",
             {"expected a number for 'heat_source'", "NaN and infinity are not allowed"});
   expectNone(kHeat + "set particle_property heat_source 0\n");
@@ -356,13 +356,13 @@ TEST(DeckCommands2, CfdValues) {
   expectOne(e + "heat_transfer_coefficient 10\n", "deck.in:6:1",
             {"missing the required keyword 'fluid_temperature'"});
   expectOne(e + "fluid_temperature 0 heat_transfer_coefficient 10\n", "deck.in:6:39",
-            {"'fluid_temperature' must be > 0"});
+            {"'fluid_temperature' must be in (0, 1000000000] K"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient -1\n", "deck.in:6:69",
             {"'heat_transfer_coefficient' must be >= 0, got '-1'"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 cell_size 0\n", "deck.in:6:82",
             {"'cell_size' must be > 0"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 initial_liquid_mass -1\n", "deck.in:6:92",
-            {"'initial_liquid_mass' must be >= 0"});
+            {"'initial_liquid_mass' must be in [0, 1e+27] kg"});
   expectNone(e + "fluid_temperature 300 heat_transfer_coefficient 10 initial_liquid_mass 0\n");
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 cell_heat_capacity 0\n", "deck.in:6:91",
             {"'cell_heat_capacity' must be > 0"});
