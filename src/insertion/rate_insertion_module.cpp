@@ -13,11 +13,11 @@
 namespace meltdem {
 
 RateInsertionModule::RateInsertionModule(const cmd::RateInsertion& c, Region region, std::vector<InsertTemplate> templates,
-                                         const cmd::ParticleDistribution& dist, WallList walls, const Vec3& domainLo,
+                                         const cmd::ParticleDistribution& dist, const WallList& walls, const Vec3& domainLo,
                                          const Vec3& domainHi, std::array<bool, 3> periodic,
                                          std::function<void(ParticleStore&, int)> initialise)
     : cfg_(c),
-      walls_(std::move(walls)),
+      walls_(walls),
       domainLo_(domainLo),
       domainHi_(domainHi),
       periodic_(periodic),

@@ -26,9 +26,10 @@ namespace meltdem {
 class RateInsertionModule final : public Module {
  public:
   // `initialise` sets the command's own properties of a new owned particle (e.g. its
-  // temperature) after every module's particleAdded; empty: none.
+  // temperature) after every module's particleAdded; empty: none. `walls` is the scene's
+  // list, which outlives the module: a pulse avoids the walls of the deck's later lines too.
   RateInsertionModule(const cmd::RateInsertion& c, Region region, std::vector<InsertTemplate> templates,
-                      const cmd::ParticleDistribution& dist, WallList walls, const Vec3& domainLo, const Vec3& domainHi,
+                      const cmd::ParticleDistribution& dist, const WallList& walls, const Vec3& domainLo, const Vec3& domainHi,
                       std::array<bool, 3> periodic, std::function<void(ParticleStore&, int)> initialise);
 
   std::string name() const override { return "insertion " + cfg_.id; }
@@ -87,7 +88,7 @@ class RateInsertionModule final : public Module {
 
   cmd::RateInsertion cfg_;
   PulseRequest req_;
-  WallList walls_;
+  const WallList& walls_;
   Vec3 domainLo_, domainHi_;
   std::array<bool, 3> periodic_;
   std::function<void(ParticleStore&, int)> initialise_;

@@ -82,6 +82,12 @@ void ThermoLog::beginRun(std::int64_t steps) {
   runStartWall_ = wall_.seconds();
   lastLogWall_ = runStartWall_;
   lastLogStep_ = sc_.step;
+  // An interval changed since the last simulate counts from this one's start, where that
+  // one's final line was written (retiming at the next line would wait for the old interval).
+  if (schedule.count > 0 && sc_.settings.logInterval != schedule.every) {
+    schedule.start(sc_.time, sc_.settings.logInterval);
+    schedule.advancePast(sc_.time, sc_.dt);
+  }
   if (schedule.due(sc_.time, sc_.dt)) write(true);
 }
 
