@@ -21,6 +21,8 @@
 #include "core/interrupt.hpp"
 #include "files/checkpoint.hpp"
 #include "deck/deck.hpp"
+#include "deck/deck_files.hpp"
+#include "parallel/shared_read.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
@@ -240,6 +242,12 @@ int main(int argc, char** argv) {
     MPI_Finalize();
     return rc == 0 ? 0 : 1;
   }
+  // Rank 0 reads every file a deck names (the deck, includes, meshes, particle CSVs) and
+  // every rank parses its bytes, so the ranks cannot see different inputs.
+  const meltdem::io::ScopedFileSource shared([](const std::string& path, std::string& bytes, std::string& why) {
+    return meltdem::readOnRankZero(
+        MPI_COMM_WORLD, [&](std::string& b, std::string& w) { return meltdem::io::readLocalFile(path, b, w); }, bytes, why);
+  });
   try {
     // Before anything is read or written: an empty --out would put the outputs in the
     // current folder under no name the user gave.

@@ -8,11 +8,27 @@ namespace meltdem::io {
 
 namespace fs = std::filesystem;
 
+namespace {
+FileSource& currentSource() {
+  static FileSource source;
+  return source;
+}
+}  // namespace
+
+ScopedFileSource::ScopedFileSource(FileSource source) : previous_(std::move(currentSource())) { currentSource() = std::move(source); }
+
+ScopedFileSource::~ScopedFileSource() { currentSource() = std::move(previous_); }
+
 bool readWholeFile(const std::string& path, std::string& out, std::string& why) {
+  const FileSource& source = currentSource();
+  return source ? source(path, out, why) : readLocalFile(path, out, why);
+}
+
+bool readLocalFile(const std::string& path, std::string& out, std::string& why) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
   if (ec || !fs::exists(st)) {
-    why = "no such file";
+    why = kNoSuchFile;
     return false;
   }
   if (fs::is_directory(st)) {

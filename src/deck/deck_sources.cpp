@@ -102,10 +102,11 @@ StoredSources readSourcesHeader(const std::string& deckText, const std::string& 
 std::vector<ChangedFile> changedSourceFiles(const std::vector<SourceFile>& files) {
   std::vector<ChangedFile> out;
   for (const auto& f : files) {
-    std::error_code ec;
-    if (!fs::exists(f.path, ec) || ec) continue;
+    // Read even to learn that it is gone: an MPI run reads on rank 0 alone, so every rank
+    // takes the same branch.
     std::string text, why;
     if (!readWholeFile(f.path, text, why)) {
+      if (why == kNoSuchFile) continue;
       out.push_back({f.path, "cannot be read: it " + why});
       continue;
     }

@@ -75,12 +75,17 @@ std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vec
   tf.rotationAxis = c.rotationAxis;
   tf.rotationDegrees = c.rotationDegrees;
   tf.translate = c.translate;
+  // Through the run's file source, as every deck file: each rank parses rank 0's bytes.
+  std::string bytes, why;
+  if (!io::readWholeFile(c.file, bytes, why))
+    throw InputError(c.loc, "mesh " + c.name + ": cannot read " + c.file + ": " + why, "paths are relative to the folder of the deck file");
   StlReadResult r;
   try {
-    r = readStl(c.file, tf);
+    r = parseStl(bytes, c.file, tf);
   } catch (const InputError& e) {
     throw meshError(c, e);
   }
+  r.contentHash = contentHash(bytes);
   io::noteSourceFile(filesRead, c.file, r.contentHash);
   for (const StlWarning& w : r.warnings) log.warn(w.message);
   if (r.mesh.triangles.empty()) throw InputError(c.loc, "mesh " + c.name + ": " + c.file + " holds no triangles");
