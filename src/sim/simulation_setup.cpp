@@ -17,6 +17,7 @@
 #include "thermal/radiation_module.hpp"
 #endif
 #include "insertion/insertion.hpp"
+#include "insertion/rate_pulse.hpp"
 #include "walls/mesh_wall.hpp"
 #include "walls/primitive_wall.hpp"
 #include "walls/stl_file.hpp"
@@ -74,12 +75,17 @@ std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vec
   tf.rotationAxis = c.rotationAxis;
   tf.rotationDegrees = c.rotationDegrees;
   tf.translate = c.translate;
+  // Through the run's file source, as every deck file: each rank parses rank 0's bytes.
+  std::string bytes, why;
+  if (!io::readWholeFile(c.file, bytes, why))
+    throw InputError(c.loc, "mesh " + c.name + ": cannot read " + c.file + ": " + why, "paths are relative to the folder of the deck file");
   StlReadResult r;
   try {
-    r = readStl(c.file, tf);
+    r = parseStl(bytes, c.file, tf);
   } catch (const InputError& e) {
     throw meshError(c, e);
   }
+  r.contentHash = contentHash(bytes);
   io::noteSourceFile(filesRead, c.file, r.contentHash);
   for (const StlWarning& w : r.warnings) log.warn(w.message);
   if (r.mesh.triangles.empty()) throw InputError(c.loc, "mesh " + c.name + ": " + c.file + " holds no triangles");
@@ -462,6 +468,11 @@ void Simulation::insertByRate(const cmd::RateInsertion& c) {
     cfg.rate = *cfg.total / (*cfg.endTime - cfg.startTime);
   }
   if (c.everyTime > 0) pulseIntervals_.emplace_back(c.loc, c.everyTime);
+  if (!c.checkOverlap) {
+    double lightest = 1e300;
+    for (const InsertTemplate& t : templates) lightest = std::min(lightest, templateMass(t));
+    uncheckedPulses_.push_back({c.loc, c.everyTime, c.massRate ? c.rate / lightest : c.rate});
+  }
   auto m = std::make_unique<RateInsertionModule>(cfg, region, std::move(templates), *dist, S.walls, S.domain->low,
                                                  S.domain->high, S.periodic, std::move(initialise));
   sc_.insertions.push_back(sc_.add(std::move(m)));
