@@ -53,9 +53,9 @@ void setExtinction(MediumGrid& g, std::span<const std::int64_t> sums) {
   g.perArea.assign(nc, 0.0);
   bool any = false;
   for (std::size_t c = 0; c < nc; ++c) {
-    if (sums[2 * c] == 0) continue;
     const double area = static_cast<double>(sums[2 * c]) / kFixed * g.h * g.h;
     const double fraction = static_cast<double>(sums[2 * c + 1]) / kFixed;
+    if (fraction < kPackedFraction) continue;
     g.perArea[c] = 1 / (std::max(kMinPorosity, 1 - fraction) * g.h * g.h * g.h);
     g.beta[c] = area * g.perArea[c];
     any = true;

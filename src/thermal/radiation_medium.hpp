@@ -5,7 +5,11 @@
 // the rest of a bed unhindered and carry a buried particle's view to walls and surroundings
 // it cannot see. A cell has the extinction coefficient of the particles whose centres lie in
 // it, beta = sum(pi r^2) / V_void (the inverse mean chord of the voids of a packing of
-// opaque spheres: 0.87 d at a porosity of 0.4). A ray's weight falls by exp(-integral beta
+// opaque spheres: 0.87 d at a porosity of 0.4), when their solid fraction there is at least
+// kPackedFraction; a looser cell (lone pieces, a thin stream) is clear, for its particles
+// shade a few per cent of a view at most and a medium would only blur them over the cell
+// (64 rays sampling a faint medium are noise where a sphere's real shadow is a sliver). A
+// ray's weight falls by exp(-integral beta
 // dl) along the part of its path farther than `clear` from the centre of the particle that
 // sent it; the sender and its near neighbours (explicit in the near field) are taken out of
 // their cells for its rays, so a lone piece does not shade itself. What the medium absorbs
@@ -21,6 +25,7 @@
 
 namespace meltdem::thermal {
 
+inline constexpr double kPackedFraction = 0.1;
 inline constexpr double kMinPorosity = 0.1;  // V_void is at least this share of a cell
 inline constexpr std::size_t kMaxMediumCells = 32768;
 
@@ -28,7 +33,7 @@ struct MediumGrid {
   Vec3 lo{0, 0, 0};
   double h = 0;  // cubic cells, the last of each axis reaching the domain's end
   std::array<int, 3> n{0, 0, 0};
-  std::vector<double> beta;      // per cell (x fastest), 1/m; empty: no particle anywhere
+  std::vector<double> beta;      // per cell (x fastest), 1/m; empty: no cell is packed
   std::vector<double> perArea;   // per cell: beta per m^2 of projected area, 1 / V_void
   bool clear() const { return beta.empty(); }
   std::size_t cells() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }

@@ -1,10 +1,10 @@
 // The far particles as an absorbing medium (thermal/radiation_medium.hpp) against closed
 // forms: the optical depth of a uniform grid is beta times the path length, of a half-filled
 // one beta times the path's length in the filled half; a lattice's extinction is its
-// projected area per void volume, less a sphere taken out of its cell. And the pair
-// factor of grey spheres (thermal/view_factor.hpp) in its two limits. Tolerances: 1e-12
-// relative where the answer is a sum of a few exact terms; 1e-8 where the fixed-point sums
-// (2^-32 of a cell's face per particle) enter.
+// projected area per void volume, less a sphere taken out of its cell, and a cell below the
+// packed fraction is clear. And the pair factor of grey spheres (thermal/view_factor.hpp) in
+// its two limits. Tolerances: 1e-12 relative where the answer is a sum of a few exact terms;
+// 1e-8 where the fixed-point sums (2^-32 of a cell's face per particle) enter.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,7 +67,7 @@ TEST(RadiationMedium, ALatticeAbsorbsWithItsProjectedAreaPerVoidVolume) {
   // A simple cubic lattice, spacing s, 8 spheres to a cell of side 2 s: beta = (pi a^2 / s^3)
   // / (1 - phi), phi = (4/3) pi a^3 / s^3.
   const double s = 0.01;
-  for (const double a : {0.4 * s, 0.3 * s}) {
+  for (const double a : {0.4 * s, 0.3 * s, 0.2 * s}) {
     MediumGrid g = mediumShape({0, 0, 0}, {0.2, 0.2, 0.2}, 0.5 * s);  // h = 2 s
     ASSERT_NEAR(g.h, 2 * s, 1e-15);
     std::vector<Vec3> x;
@@ -82,6 +82,10 @@ TEST(RadiationMedium, ALatticeAbsorbsWithItsProjectedAreaPerVoidVolume) {
     binParticles(g, x, r, sums);
     setExtinction(g, sums);
     const double phi = 4.0 / 3.0 * kPi * a * a * a / (s * s * s);
+    if (phi < kPackedFraction) {  // a = 0.2 s: phi = 0.034
+      EXPECT_TRUE(g.clear()) << "phi " << phi;
+      continue;
+    }
     ASSERT_FALSE(g.clear());
     const double want = kPi * a * a / (s * s * s) / (1 - phi);
     for (double b : g.beta) EXPECT_NEAR(b, want, 1e-8 * want);
