@@ -141,7 +141,6 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
   }
   int free = 0;
   work.nearest = kInf;
-  work.absorbed = 0;
   for (std::size_t k = 0; k < nr; ++k) {
     if (blocked[k]) continue;  // the near field's direction
     ++free;
@@ -152,9 +151,7 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
     FarSegment g = seg[k];
     for (int bounce = 0; bounce <= kMaxBounces && w > 0;) {
       if (medium) {
-        const double kept = w * transmitted(o, d, g.self || g.hitSurface >= 0 ? g.t : g.tExit);
-        work.absorbed += w - kept;
-        w = kept;
+        w *= transmitted(o, d, g.self || g.hitSurface >= 0 ? g.t : g.tExit);
       }
       if (g.self) {
         w *= 1 - eps;  // what the particle absorbs of its own light exchanges nothing
@@ -184,10 +181,8 @@ int farShares(const FarScene& sc, const Vec3& x, double r, double eps, std::span
       g = segment(o, d, false);
     }
   }
-  if (free > 0) {
+  if (free > 0)
     for (double& v : shares) v /= free;
-    work.absorbed /= free;
-  }
   return free;
 }
 

@@ -84,7 +84,6 @@ struct FarWork {
   std::vector<unsigned char> blocked;
   std::vector<FarSegment> seg;
   double nearest = 0;  // out: the shortest free first segment (to a surface or the boundary)
-  double absorbed = 0;  // out: the share of the free directions' emission the medium took
 };
 
 // The exchange factors of a sphere (x, r, emissivity eps) against `scene`, given its near
