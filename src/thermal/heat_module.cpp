@@ -143,26 +143,31 @@ void HeatModule::particleLeaving(const ParticleStore& s, int i) {
   gone_ = true;
 }
 
+namespace {
+// h of a surface in one medium, liquid or gas: the deck's constant, or Ranz-Marshall from
+// the medium's properties and the particle's slip through it.
+double mediumHtc(cmd::HeatTransferCoefficientModel model, double constant, double k, double mu, double rho, double c,
+                 const Vec3& flow, const Vec3& v, double d) {
+  if (model == cmd::HeatTransferCoefficientModel::Constant) return constant;
+  return htcRanzMarshall(k, mu, rho, c, (flow - v).norm(), d);
+}
+}  // namespace
+
 ConvectionShares HeatModule::convectionAt(const ParticleStore& s, int i) const {
   ConvectionShares c;
   if (!fluid_) return c;
-  const double r = s.radius()[i];
+  const double r = s.radius()[i], area = 4 * M_PI * r * r;
   const double wet = surroundings_ ? surroundings_->wettedFraction(s, i) : 1.0;
   c.tLiquid = surroundings_ ? surroundings_->temperatureAt(i) : 0.0;
-  const double wetArea = 4 * M_PI * r * r * wet;
-  if (wetArea > 0) {
-    if (fluid_->htcModel == cmd::HeatTransferCoefficientModel::Constant) c.hALiquid = fluid_->heatTransferCoefficient * wetArea;
-    else
-      c.hALiquid = htcRanzMarshall(fluid_->fluidConductivity, fluid_->fluidViscosity, fluid_->fluidDensity,
-                                   fluid_->fluidHeatCapacity, (fluid_->fluidVelocity - s.v()[i]).norm(), 2 * r) * wetArea;
+  if (wet > 0) {
+    const auto& f = *fluid_;
+    c.hALiquid = mediumHtc(f.htcModel, f.heatTransferCoefficient, f.fluidConductivity, f.fluidViscosity, f.fluidDensity,
+                           f.fluidHeatCapacity, f.fluidVelocity, s.v()[i], 2 * r) * (area * wet);
   }
   if (const auto& g = fluid_->gas; g && wet < 1) {
     c.tGas = g->temperature;
-    const double dry = 4 * M_PI * r * r * (1.0 - wet);
-    if (g->htcModel == cmd::HeatTransferCoefficientModel::Constant) c.hAGas = g->heatTransferCoefficient * dry;
-    else
-      c.hAGas = htcRanzMarshall(g->conductivity, g->viscosity, g->density, g->heatCapacity, (g->velocity - s.v()[i]).norm(), 2 * r) *
-                dry;
+    c.hAGas = mediumHtc(g->htcModel, g->heatTransferCoefficient, g->conductivity, g->viscosity, g->density,
+                        g->heatCapacity, g->velocity, s.v()[i], 2 * r) * (area * (1.0 - wet));
   }
   return c;
 }
