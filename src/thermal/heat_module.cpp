@@ -188,7 +188,30 @@ void HeatModule::bookConvection(int i, double joules, const ConvectionShares& c,
 void HeatModule::prepareRun(StepContext& ctx) {
   dt_ = ctx.dt;
   checkExplicitShells(ctx.store, ctx.comm.mpi(), ctx.dt);
-  if (radiation_) checkRadiationStep(ctx.store, ctx.comm.mpi(), ctx.dt);
+  if (radiation_) {
+    checkRadiatingSurfaces();
+    checkRadiationStep(ctx.store, ctx.comm.mpi(), ctx.dt);
+  }
+}
+
+void HeatModule::checkRadiatingSurfaces() const {
+  // Each particle keeps one far-field share per surface its rays can end on, in a particle
+  // field of fixed width: a scene with more is refused before step 1 (also by check).
+  std::string names;
+  std::size_t n = 0;
+  for (const auto& w : contacts_.forces().walls()) {
+    if (!w->temperature() && !radiation_->settings().refractoryWalls) continue;
+    names += (n++ ? ", " : "") + w->name();
+  }
+  if (surroundings_ && surroundings_->radiatingSurface()) names += (n++ ? ", " : "") + std::string("the liquid's surface");
+  const std::size_t most = RadiationNetwork::kFarSlots - 1;
+  if (n <= most) return;
+  throw InputError(cfg_.loc,
+                   "radiation sees " + std::to_string(n) + " surfaces (" + names + "), more than the " + std::to_string(most) +
+                       " a far field can hold",
+                   "join some walls into one mesh (a mesh is one surface however many triangles it has), or drop the "
+                   "temperature of walls that need not radiate" +
+                       std::string(radiation_->settings().refractoryWalls ? ", or set refractory_walls no" : ""));
 }
 
 void HeatModule::checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt) {

@@ -116,6 +116,7 @@ class HeatModule final : public Module {
  private:
   double outerCapacity(const ParticleStore& s, int i) const;  // of the cell contacts heat
   void checkRadiationStep(const ParticleStore& s, MPI_Comm comm, double dt);
+  void checkRadiatingSurfaces() const;
   // The radiative rates and conductances at the current temperatures (collective: the
   // network's build exchanges with the other ranks).
   void evaluateRadiation(ParticleStore& s, Comm& comm, const NeighborList& list, double time);

@@ -198,9 +198,12 @@ void RadiationNetwork::build(ParticleStore& s, Comm& comm, const NeighborList& l
   setScene(comm, contacts, time);
   const std::size_t stride = scene_.surfaces.size() + 1;
   if (stride > kFarSlots)
+    // Refused before step 1 (HeatModule::checkRadiatingSurfaces); reached only when the
+    // liquid's surface starts to radiate mid-run beside as many walls as the field holds.
     throw RuntimeFailure("radiation sees " + std::to_string(stride - 1) +
-                         " walls held at a temperature (or refractory), more than " + std::to_string(kFarSlots - 1) +
-                         ": join some into one mesh (a mesh is one surface however many triangles it has)");
+                         " surfaces (walls held at a temperature or refractory, and the liquid's surface once the pool "
+                         "holds melt), more than " + std::to_string(kFarSlots - 1) +
+                         ": join some walls into one mesh (a mesh is one surface however many triangles it has)");
   farStride_ = stride;
   farBase_.resize(static_cast<std::size_t>(n));
   farWalls_.resize(static_cast<std::size_t>(n));

@@ -258,6 +258,21 @@ TEST(Radiation, RefusesWhatItCannotDo) {
   testsupport::expectRefused(head("enable_heat_transfer initial_particle_temperature 500 radiation_far_tolerance 0.1") +
                                  "simulation_timestep 1e-3\nsimulate time_steps 1\n",
                              {"test.in:5:55", "does not apply", "enable_radiation yes"});
+  // More radiating walls than a particle's far-field slots hold (15): refused before step 1 at
+  // the line that enables radiation, naming them, and 15 run.
+  auto planes = [](int n) {
+    std::string w;
+    for (int k = 0; k < n; ++k)
+      w += fmt("primitive_wall id plate%d material a type plane normal_axis z offset %g temperature 1000\n", k,
+               -0.019 + 0.0001 * k);
+    return w;
+  };
+  const std::string radiating = head("enable_heat_transfer initial_particle_temperature 500 enable_radiation yes") +
+                                "create_particle template pa position (0,0,0)\nsimulation_timestep 1e-4\n";
+  testsupport::expectRefused(radiating + planes(16) + "simulate time_steps 1\n",
+                             {"test.in:5:1", "radiation sees 16 surfaces", "plate0, plate1", "plate15", "more than the 15",
+                              "join some walls into one mesh"});
+  EXPECT_NO_THROW(testsupport::runDeck(radiating + planes(15) + "simulate time_steps 1\n"));
 }
 
 // The shell model takes radiation as a surface flux into its outer cell. The surface
