@@ -302,7 +302,7 @@ void HeatModule::initialForces(StepContext& ctx) {
       ctx.log.info("radiation: on average the particles' view is " + fmtG(g[0] / g[3], 3) + " neighbours, " +
                    fmtG(g[1] / g[3], 3) + " walls (absorbed there), " + fmtG(g[2] / g[3], 3) +
                    " surroundings (up to " + fmtG(gmx, 3) + "), " + fmtG(std::max(0.0, 1 - (g[0] + g[1] + g[2]) / g[3]), 3) +
-                   " returned by reflection; particles inside a bed should see almost no surroundings: if they do, raise max_relative_radius");
+                   " returned (reflected back or stopped by the particles beyond the neighbours); particles inside a bed should see almost no surroundings: if they do, raise max_relative_radius");
   }
 }
 
