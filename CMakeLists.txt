@@ -11,6 +11,10 @@ endif()
 
 option(MELTDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MELTDEM_BUILD_TESTS "Build the test suite" ON)
+# CTest's own switch says the same: -DBUILD_TESTING=OFF builds the program alone (no GTest).
+if(DEFINED BUILD_TESTING AND NOT BUILD_TESTING)
+  set(MELTDEM_BUILD_TESTS OFF)
+endif()
 # OFF: no thermal or melting code in the binary (src/thermal, src/melting); enable_heat_transfer
 # is refused at its deck line. The test suite needs the thermal module.
 option(MELTDEM_THERMAL "Build the thermal module (heat transfer and melting)" ON)
@@ -106,6 +110,29 @@ install(TARGETS meltdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS scripts/plot_thermo.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME meltdem-plot-thermo)
 install(PROGRAMS scripts/plot_scene.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME meltdem-plot-scene)
 install(DIRECTORY inputs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meltdem/inputs)
+install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# cpack -G DEB (in the build folder): a Debian package of the same install, to /usr. Its
+# library dependencies come from dpkg-shlibdeps (package dpkg-dev) when present.
+set(CPACK_PACKAGE_NAME meltdem)
+set(CPACK_PACKAGE_VENDOR "the meltdem developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "MPI-parallel soft-sphere DEM with heat transfer and particle melting")
+set(CPACK_PACKAGE_CONTACT "the meltdem developers")
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_GENERATOR DEB)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+find_program(MELTDEM_DPKG_SHLIBDEPS dpkg-shlibdeps)
+if(MELTDEM_DPKG_SHLIBDEPS)
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "openmpi-bin")
+else()
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "openmpi-bin, libopenmpi3, libhdf5-openmpi-103-1")
+endif()
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-numpy, python3-matplotlib, python3-h5py")
+include(CPack)
 
 if(MELTDEM_BUILD_TESTS)
   enable_testing()

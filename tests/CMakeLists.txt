@@ -95,6 +95,11 @@ add_test(NAME build.install
           install_test ${CMAKE_BINARY_DIR}/install-test ${CMAKE_BINARY_DIR})
 set_tests_properties(build.install PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS build TIMEOUT 120)
 
+# cpack -G DEB makes a package that, unpacked into a scratch root, runs an example deck.
+add_test(NAME build.package_deb
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/package_deb.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/package-test)
+set_tests_properties(build.package_deb PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS build TIMEOUT 300)
+
 # The mechanical build (-DMELTDEM_THERMAL=OFF) beside this one: mechanical decks give the same
 # checksum with and without the thermal module, a heat deck is refused at its line.
 add_test(NAME build.thermal_off
