@@ -101,6 +101,13 @@ target_include_directories(meltdem_lib INTERFACE ${CMAKE_SOURCE_DIR}/src)
 add_executable(meltdem apps/meltdem.cpp)
 target_link_libraries(meltdem PRIVATE meltdem_lib CLI11::CLI11)
 add_dependencies(meltdem meltdem_git_commit)
+# The command reference, embedded for `meltdem help` (regenerated when docs/deck.md changes).
+add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/generated/deck_reference.hpp
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/docs/deck.md -DOUT=${CMAKE_BINARY_DIR}/generated/deck_reference.hpp
+          -DNAME=kDeckReference -P ${CMAKE_SOURCE_DIR}/scripts/embed_text.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/docs/deck.md ${CMAKE_SOURCE_DIR}/scripts/embed_text.cmake
+  VERBATIM)
+target_sources(meltdem PRIVATE ${CMAKE_BINARY_DIR}/generated/deck_reference.hpp)
 set_target_properties(meltdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # cmake --install build/release --prefix DIR: DIR/bin/meltdem, the plotting script beside it,
@@ -110,6 +117,19 @@ install(TARGETS meltdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS scripts/plot_thermo.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME meltdem-plot-thermo)
 install(PROGRAMS scripts/plot_scene.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME meltdem-plot-scene)
 install(DIRECTORY inputs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meltdem/inputs)
+install(FILES scripts/completion/meltdem.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME meltdem)
+# The man page, generated from the command reference when Python is there (standard library).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_custom_command(OUTPUT ${CMAKE_BINARY_DIR}/meltdem.1
+    COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/scripts/make_manpage.py ${CMAKE_SOURCE_DIR}/docs/deck.md
+            ${PROJECT_VERSION} ${CMAKE_BINARY_DIR}/meltdem.1
+    DEPENDS ${CMAKE_SOURCE_DIR}/docs/deck.md ${CMAKE_SOURCE_DIR}/scripts/make_manpage.py
+    VERBATIM)
+  add_custom_target(meltdem_manpage ALL DEPENDS ${CMAKE_BINARY_DIR}/meltdem.1)
+  install(FILES ${CMAKE_BINARY_DIR}/meltdem.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
 install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 

@@ -16,12 +16,15 @@
 #include <vector>
 
 #include "build_info.hpp"
+#include "deck_reference.hpp"
 #include "core/errors.hpp"
 #include "core/allocator_policy.hpp"
 #include "core/interrupt.hpp"
 #include "files/checkpoint.hpp"
 #include "deck/deck.hpp"
 #include "deck/deck_files.hpp"
+#include "deck/reference.hpp"
+#include "deck/suggest.hpp"
 #include "parallel/shared_read.hpp"
 #include "sim/simulation.hpp"
 
@@ -67,6 +70,31 @@ int runDeck(const std::string& deck, const std::string& out, const std::vector<s
                 static_cast<long long>(s.step), static_cast<long long>(s.particles), s.wallSeconds,
                 s.particleStepsPerSecond, s.checksum.c_str());
   }
+  return 0;
+}
+
+// `meltdem help [COMMAND]`: one command's section of the reference (docs/deck.md, built in),
+// or the list of commands.
+int help(const std::string& word) {
+  if (rankOf() != 0) return 0;
+  if (word.empty()) {
+    std::string line = " ";
+    std::printf("deck commands (meltdem help COMMAND prints one; the whole reference is docs/deck.md):\n");
+    for (const std::string& w : meltdem::io::referenceWords(kDeckReference)) {
+      if (line.size() + w.size() + 1 > 78) std::printf("%s\n", line.c_str()), line = " ";
+      line += " " + w;
+    }
+    std::printf("%s\n", line.c_str());
+    return 0;
+  }
+  const auto section = meltdem::io::referenceSection(kDeckReference, word);
+  if (!section) {
+    const std::string close = meltdem::io::didYouMean(word, meltdem::io::referenceWords(kDeckReference));
+    throw meltdem::InputError(meltdem::SourceLoc{"help", 0, 0},
+                              "no deck command " + meltdem::io::shown(word) + (close.empty() ? "" : "; " + close),
+                              "meltdem help (without a command) lists them");
+  }
+  std::fwrite(section->data(), 1, section->size(), stdout);
   return 0;
 }
 
@@ -233,6 +261,10 @@ int main(int argc, char** argv) {
   bool deckOnly = false;
   inf->add_flag("--deck", deckOnly, "print the deck stored in the checkpoint");
 
+  std::string helpWord;
+  auto* hlp = app.add_subcommand("help", "print a deck command's reference (without one: the list of commands)");
+  hlp->add_option("command", helpWord, "a deck command, for example mesh");
+
   int rc = 0;
   try {
     app.parse(argc, argv);
@@ -259,6 +291,7 @@ int main(int argc, char** argv) {
     else if (*ver) rc = version();
     else if (*res) rc = resume(checkpoint, out, resumeSteps, untilTime, allowChanged, quiet);
     else if (*inf) rc = info(checkpoint, deckOnly);
+    else if (*hlp) rc = help(helpWord);
   } catch (const meltdem::InputError& e) {
     printError(e.what());
     rc = 1;

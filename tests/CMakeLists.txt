@@ -100,6 +100,12 @@ add_test(NAME build.package_deb
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/package_deb.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/package-test)
 set_tests_properties(build.package_deb PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS build TIMEOUT 300)
 
+# The bash completion installed beside the program (subcommands, files, help's commands).
+add_test(NAME unit.bash_completion
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/packaging/completion.sh ${CMAKE_SOURCE_DIR}/scripts/completion/meltdem.bash
+          $<TARGET_FILE:meltdem> ${CMAKE_BINARY_DIR}/completion-test)
+set_tests_properties(unit.bash_completion PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS unit TIMEOUT 60)
+
 # The mechanical build (-DMELTDEM_THERMAL=OFF) beside this one: mechanical decks give the same
 # checksum with and without the thermal module, a heat deck is refused at its line.
 add_test(NAME build.thermal_off

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Debian package of this build (cpack -G DEB), unpacked into a scratch root: its control
-# file names the MPI and HDF5 runtime it needs, its docs and licence are in place, and its
-# meltdem runs an installed example deck to the end.
+# file names the MPI and HDF5 runtime it needs, its docs, licence, man page and bash
+# completion are in place, and its meltdem runs an installed example deck to the end.
 # Usage: package_deb.sh BUILD_DIR SCRATCH_DIR
 set -euo pipefail
 build="$1"
@@ -20,6 +20,8 @@ usr="$scratch/root/usr"
 test -f "$usr/share/doc/meltdem/LICENSE"
 test -f "$usr/share/doc/meltdem/deck.md"
 test -x "$usr/bin/meltdem-plot-thermo"
+test -f "$usr/share/bash-completion/completions/meltdem"
+grep -q '^\.SS "\\fBmesh\\fR"' "$usr/share/man/man1/meltdem.1"  # the man page carries the reference
 "$usr/bin/meltdem" --version
 "$usr/bin/meltdem" run "$usr/share/meltdem/inputs/impact.in" --out "$scratch/out" >"$scratch/run.log"
 grep -q '"status": "done"' "$scratch/out/summary.json" || { cat "$scratch/run.log"; cat "$scratch/out/summary.json"; exit 1; }
