@@ -94,6 +94,8 @@ void FluidForces::bodyForces(StepContext& ctx) {
   const bool bed = cfg_.dragModel == cmd::DragModel::DiFelice && cfg_.fluidViscosity > 0;
   if (bed) fluidFractions(s, ctx.comm);
   const std::optional<double> level = liquid_.level();
+  // A level over an empty pool: no liquid below it to push or drag (the gas exerts no force).
+  const bool dry = level && !liquid_.pooled();
   const Vec3* x = s.x();
   const Vec3* v = s.v();
   const double* r = s.radius();
@@ -105,7 +107,7 @@ void FluidForces::bodyForces(StepContext& ctx) {
   const double gNorm = gravity_.norm();
   const Vec3 up = gNorm > 0 ? Vec3(-gravity_ / gNorm) : Vec3(0, 0, 0);
   for (int i = 0; i < n; ++i) {
-    const double phi = level ? submergedFraction(r[i], x[i].dot(up), *level) : 1.0;
+    const double phi = dry ? 0.0 : level ? submergedFraction(r[i], x[i].dot(up), *level) : 1.0;
     beta[i] = 0;
     gamma[i] = 0;
     if (!(phi > 0)) continue;

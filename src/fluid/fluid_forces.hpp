@@ -7,7 +7,9 @@
 // Submerged part: with up = -g/|g| and the level H (FluidModule::level(), which may rise), a sphere of radius r at x is wet to
 // the depth h = clamp(H - x.up + r, 0, 2r); the cap below the level has the exact volume
 // V_sub = pi h^2 (3r - h)/3 and the fraction phi = V_sub / V. Without liquid_level the
-// liquid is everywhere (phi = 1); above the level is gas that exerts no force.
+// liquid is everywhere (phi = 1); above the level is gas that exerts no force. A level over
+// an empty pool (FluidModule::pooled() false: the cells hold no liquid) has phi = 0 below it
+// too, as convection wets nothing there, until melt arrives.
 //   buoyancy   -rho_f V_sub g: the pressure on a sphere passes through its centre, so no torque.
 //   drag       F = phi beta (u - v), from the velocity at the hook (the half-step one):
 //              schiller_naumann (default, a single sphere): beta = 3 pi mu d f(Re),

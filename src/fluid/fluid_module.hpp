@@ -51,6 +51,9 @@ class FluidModule final : public Module, public thermal::Surroundings {
   const FluidCells* cells() const { return cells_ ? &*cells_ : nullptr; }
   // The free surface's height along -g now; unset: liquid everywhere.
   std::optional<double> level() const { return level_; }
+  // False while a level stands over an empty pool (the cells hold no liquid at all): then
+  // nothing below it is liquid, for the heat and the forces alike.
+  bool pooled() const { return pooled_; }
   // The largest radius of the particles rate insertions will still charge (the step loop
   // sets it before each run): the default cell size counts them.
   void setRadiusToCome(double r) { radiusToCome_ = r; }

@@ -35,7 +35,8 @@ TEST(FluidForcesMpi, FloatingBedIdenticalOnAnyRankCount) {
       "velocity uniform (0,0,0) (0.05,0.05,0.05)\n"
       "enable_heat_transfer initial_particle_temperature 300\n"
       "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 0 cell_size 0.01 "
-      "fluid_density 1000 fluid_viscosity 1e-3 fluid_velocity (0.01,0,0) liquid_level 0.02\n"
+      "fluid_density 1000 fluid_viscosity 1e-3 fluid_velocity (0.01,0,0) liquid_level 0.02 "
+      "initial_liquid_mass 1e-4\n"
       "enable_gravity\n"
       "simulation_timestep 1e-5\n"
       "simulate time_steps 8000\n";

@@ -144,7 +144,7 @@ TEST(FluidForces, FloatingEquilibrium) {
   c.z0 = level;
   c.zLow = -0.1;
   c.zHigh = 0.1;
-  c.extra = "liquid_level 0";
+  c.extra = "liquid_level 0 initial_liquid_mass 1";  // a filled pool: an empty one exerts no force
   double z = 0, v = 0;
   testsupport::runDeck(deckOf(c), [&](const Simulation& s) {
     z = s.particles().x()[0].z();
@@ -188,7 +188,7 @@ TEST(FluidForces, SpinDragDecay) {
     const double m = rhoS * 4.0 / 3.0 * M_PI * r * r * r, inertia = 0.4 * m * r * r;
     const double tau = inertia / (phi * 8 * M_PI * mu * r * r * r), dt = tau / 2000;
     Case c(rhoS, rhoF, r, mu, dt, 10000);  // 5 tau
-    if (half) c.extra = "liquid_level 0";
+    if (half) c.extra = "liquid_level 0 initial_liquid_mass 1";
     c.velocity = "(0,0,0) angular_velocity (0,0,10)";
     const double step = 1 / ((1 + 0.5 * dt / tau) * (1 + 0.5 * dt / tau));  // both implicit half kicks
     double worstExact = 0, worstRec = 0, wRec = w0;

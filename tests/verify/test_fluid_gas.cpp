@@ -13,6 +13,10 @@
 //     convected (liquid) + gas_heat, and the energy error stays below 1e-12.
 //   Empty pool: with no liquid in the cells (initial_liquid_mass 0) a sphere below the level
 //     meets no liquid: the liquid's book is 0 J exactly; with a gas it relaxes towards the gas.
+//   Forces over an empty pool: a free sphere released at rest below the level falls as in
+//     vacuum, z = z0 - g t^2 / 2, with a gas above and without (the gas exerts no force), and
+//     with drag given; over a filled pool it sinks at g (1 - rho_f / rho). Velocity Verlet is
+//     exact for a constant force, so the tolerance is 1e-12 m, round-off of 500 steps.
 //   Default cell size: 4 largest diameters of the particles present or to come; a deck that
 //     starts empty and charges pieces of radius r by a rate insertion gets cells of 8 r.
 #include <gtest/gtest.h>
@@ -134,6 +138,35 @@ TEST(FluidGas, LevelOverAnEmptyPoolConvectsNothingAsLiquid) {
       EXPECT_EQ(worst, 0.0);
       EXPECT_EQ(b.heatIn, 0.0);
     }
+  }
+}
+
+// A sphere released at rest 3 cm below the level (wholly under it for the 0.05 s run). Over
+// an empty pool no liquid pushes or drags it, whatever the gas (fluid_viscosity given, so the
+// drag would act if the liquid did); over a filled pool (no viscosity) buoyancy alone acts.
+TEST(FluidGas, EmptyPoolExertsNoForceFilledPoolBuoys) {
+  const double z0 = -0.03, g = 9.81, dt = 1e-4;
+  const long steps = 500;
+  const std::string sphere = "create_particle template s position (0,0,-0.03)\n";
+  struct Case {
+    const char* name;
+    std::string fluid;
+    double accel;
+  };
+  const Case cases[] = {{"empty pool, no gas", "fluid_viscosity 0.006", g},
+                        {"empty pool, gas above", "fluid_viscosity 0.006 " + kGas, g},
+                        {"filled pool", "initial_liquid_mass 1", g * (1 - 7000 / kRho)}};
+  for (const Case& c : cases) {
+    double worst = 0;
+    auto sim = testsupport::runDeck(deck(sphere, c.fluid, "", dt, steps), [&](const Simulation& s) {
+      const double t = s.time();
+      worst = std::max(worst, std::abs(s.particles().x()[0].z() - (z0 - 0.5 * c.accel * t * t)));
+    });
+    const double t = sim->time(), z = sim->particles().x()[0].z();
+    std::printf("%s: z(%.3g s) = %.12g m, closed form (a = %.6g m/s^2) %.12g m, worst |z - closed form| %.2e m\n", c.name,
+                t, z, c.accel, z0 - 0.5 * c.accel * t * t, worst);
+    EXPECT_LT(worst, 1e-12) << c.name;
+    EXPECT_NEAR(t, steps * dt, 1e-12);
   }
 }
 
