@@ -7,7 +7,8 @@
 //
 // Energy books: the particle's energy C T changes by dt Q + convectiveHeat; convectiveHeat
 // is the heat supplied by the fluid (the fluid must lose it). It is booked as C dT - dt Q
-// from the computed increment dT, which equals dt hA (Tf - T') in exact arithmetic; this
+// from the increment dT = T' - T that T actually took after rounding (0 once T is within
+// half an ulp of its steady state), which equals dt hA (Tf - T') in exact arithmetic; this
 // form closes the books to round-off of C |T| even when dt hA >> C, where the flux form
 // dt hA (Tf - T') would amplify the rounding of T' by dt hA / C.
 namespace meltdem::thermal {

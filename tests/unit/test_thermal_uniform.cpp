@@ -47,6 +47,41 @@ TEST(ThermalUniform, EnergyBooksClose) {
   std::printf("worst relative energy-book error %.2e, wall %.1e s\n", worst, timer.seconds());
 }
 
+// A body within a few ulps of its fluid temperature: the increment, 1e-3 of the distance, is
+// below half an ulp of T, so T does not move, and the step must book no heat (C dT would be
+// 1.5e-14 J). Then a relaxation over 100 time constants (dt hA / C = 0.01), T stalling a few ulps
+// below Tf after about 3,000 of the 10,000 steps: the heat booked step by step (summed in long
+// double) equals C (T_end - T0), the particle's energy change, to 1e-14 of it (about 70 ulps of
+// 14.7 kJ); each stalled step booking its unrounded C dT (up to C ulp(Tf) / 2 = 1.9e-12 J)
+// would leave some 1e-8 J.
+TEST(ThermalUniform, StalledTemperatureBooksNoHeat) {
+  const double C = 7800 * 4.0 / 3.0 * M_PI * 1e-6 * 500, Tf = 1200, hA = 1.0, dtStall = 1e-3 * C / hA;
+  double T = Tf;
+  for (int k = 0; k < 4; ++k) T = std::nextafter(T, 0.0);
+  const UniformStep stalled = uniformStep(C, T, 0, hA, Tf, dtStall);
+  std::printf("T = Tf - %.3g K: T' - T = %.3g K, booked %.3g J, heat rate %.3g W\n", Tf - T, stalled.T - T,
+              stalled.convectiveHeat, stalled.heatRate);
+  EXPECT_EQ(stalled.T, T);
+  EXPECT_EQ(stalled.convectiveHeat, 0.0);
+  EXPECT_EQ(stalled.heatRate, 0.0);
+
+  const double T0 = 300, dt = 1e-2 * C / hA;
+  T = T0;
+  long double booked = 0;
+  long stalledSteps = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const UniformStep u = uniformStep(C, T, 0, hA, Tf, dt);
+    stalledSteps += u.T == T;
+    booked += u.convectiveHeat;
+    T = u.T;
+  }
+  const double change = C * (T - T0), err = std::abs(static_cast<double>(booked - change));
+  std::printf("relaxed: Tf - T = %.3g K after 10000 steps (%ld stalled), booked - C (T - T0) = %.3g J of %.6g J\n",
+              Tf - T, stalledSteps, err, change);
+  EXPECT_GT(stalledSteps, 5000);
+  EXPECT_LT(err, 1e-14 * change);
+}
+
 // dt a million times the convective time constant C/hA: no overshoot; backward Euler leaves
 // exactly (T - Tss) C / (C + dt hA) of the distance to the steady state Tss = Tf + Q/hA
 // (checked to 1e-12 K, round-off of 1e3 K numbers), and repeated steps approach it monotonically.
