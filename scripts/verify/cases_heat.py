@@ -50,6 +50,7 @@ particle_template id s material m radius 0.01
 $bodies
 simulation_timestep $dt
 write_to_terminal_timestep 1e9
+status_style {time,step,particles,id_heat.thermal_energy}
 simulate time 2
 write_restart final.h5
 """)

@@ -37,6 +37,7 @@ $bodies
 $heat
 simulation_timestep $dt
 write_to_terminal_timestep 1e9
+status_style {time,step,particles,id_heat.energy_error}
 $run
 """)
 

@@ -102,6 +102,7 @@ set particle_property heat_source {q!r} region source
 neighbor_skin {skin!r}
 simulation_timestep {dt!r}
 write_to_terminal_timestep {every!r}
+status_style {{time,step,particles,id_heat.thermal_energy}}
 simulate time {t_end!r}
 write_restart final.h5
 """

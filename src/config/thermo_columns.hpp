@@ -1,8 +1,10 @@
 #pragma once
 // Every column the log (thermo.csv and the terminal) can show, with its unit and meaning:
 // the one table the deck parser checks status_style against, the modules name their values
-// by, and docs/deck.md (status_style) describes. Heat columns are written id_HEAT.NAME with the id of
-// enable_heat_transfer.
+// by, thermo.units lists and docs/deck.md (status_style) describes. Module columns are written
+// id_ID.NAME with the id of their command (enable_heat_transfer, insertion_rate, a mesh).
+#include <string_view>
+
 namespace meltdem::cmd {
 
 enum class ColumnNeeds { Run, Heat, Melting, Radiation, Fluid };
@@ -29,7 +31,12 @@ inline constexpr ThermoColumnInfo kRunColumns[] = {
     {"dt_thermal_fraction", "1", "time step / explicit conduction limit of the contacts", ColumnNeeds::Heat},
     {"wall_s", "s", "wall-clock time since the start", ColumnNeeds::Run},
     {"steps_per_s", "1/s", "steps per wall-clock second since the last line", ColumnNeeds::Run},
+    {"liquid_level", "m", "height of the builtin fluid's free surface along -g", ColumnNeeds::Fluid},
 };
+
+// status_style's word for every column the run can log: the run columns that apply, then the
+// modules' columns.
+inline constexpr std::string_view kAllColumns = "all";
 
 // Members of id_HEAT.NAME.
 inline constexpr ThermoColumnInfo kHeatColumns[] = {
@@ -52,6 +59,39 @@ inline constexpr ThermoColumnInfo kHeatColumns[] = {
     {"convected", "J", "heat received from the builtin fluid's liquid by convection", ColumnNeeds::Fluid},
     {"gas_heat", "J", "heat received by convection from the gas above the liquid level (part of heat_in)", ColumnNeeds::Fluid},
 };
+
+// Members of id_INSERTION.NAME (insertion_rate).
+inline constexpr ThermoColumnInfo kInsertionColumns[] = {
+    {"inserted", "1", "particles inserted so far", ColumnNeeds::Run},
+    {"inserted_mass", "kg", "mass inserted so far", ColumnNeeds::Run},
+    {"melted", "1", "inserted particles melted away so far", ColumnNeeds::Run},
+};
+
+// Members of id_MESH.NAME: the load the particles put on a mesh.
+inline constexpr ThermoColumnInfo kMeshLoadColumns[] = {
+    {"force_x", "N", "force of the particles on the mesh, x", ColumnNeeds::Run},
+    {"force_y", "N", "force of the particles on the mesh, y", ColumnNeeds::Run},
+    {"force_z", "N", "force of the particles on the mesh, z", ColumnNeeds::Run},
+    {"torque_x", "N m", "torque of the particles on the mesh about the origin (a rotating mesh: its axis point), x", ColumnNeeds::Run},
+    {"torque_y", "N m", "torque of the particles on the mesh about the origin (a rotating mesh: its axis point), y", ColumnNeeds::Run},
+    {"torque_z", "N m", "torque of the particles on the mesh about the origin (a rotating mesh: its axis point), z", ColumnNeeds::Run},
+};
+
+// The entry of a column name (COLUMN, or id_ID.MEMBER of any module), nullptr when unknown.
+inline const ThermoColumnInfo* findColumn(std::string_view name) {
+  const auto dot = name.rfind('.');
+  const bool member = name.substr(0, 3) == "id_" && dot != std::string_view::npos;
+  const std::string_view key = member ? name.substr(dot + 1) : name;
+  auto in = [&](const auto& table) -> const ThermoColumnInfo* {
+    for (const ThermoColumnInfo& c : table)
+      if (key == c.name) return &c;
+    return nullptr;
+  };
+  if (!member) return in(kRunColumns);
+  if (const auto* c = in(kHeatColumns)) return c;
+  if (const auto* c = in(kInsertionColumns)) return c;
+  return in(kMeshLoadColumns);
+}
 
 // The columns of a deck without status_style.
 inline constexpr const char* kDefaultColumns[] = {"time",        "step",          "particles",         "ke",

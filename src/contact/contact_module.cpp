@@ -1,10 +1,10 @@
 #include "contact/contact_module.hpp"
 
+#include "config/thermo_columns.hpp"
 #include "contact/wall_loads.hpp"
 
 namespace meltdem {
 namespace {
-const char* const kLoadColumns[6] = {"force_x", "force_y", "force_z", "torque_x", "torque_y", "torque_z"};
 const char* const kLoadPrefix = "wall_load_";  // + wall name: a checkpoint's /state entry
 }
 
@@ -17,7 +17,7 @@ std::vector<std::string> ContactModule::columns() const {
   if (!forces_) return out;
   for (const auto& w : forces_->walls())
     if (w->reportsLoad())
-      for (const char* c : kLoadColumns) out.push_back("id_" + w->name() + "." + c);
+      for (const cmd::ThermoColumnInfo& c : cmd::kMeshLoadColumns) out.push_back("id_" + w->name() + "." + c.name);
   return out;
 }
 
@@ -51,7 +51,7 @@ void ContactModule::sample(const ParticleStore& store, MPI_Comm comm, ModuleSamp
     if (!walls[k]->reportsLoad()) continue;
     const std::vector<double> load = wallLoad(k, store, comm);
     const std::string base = "id_" + walls[k]->name() + ".";
-    for (int d = 0; d < 6; ++d) out.columns.emplace_back(base + kLoadColumns[d], load[static_cast<std::size_t>(d)]);
+    for (int d = 0; d < 6; ++d) out.columns.emplace_back(base + cmd::kMeshLoadColumns[d].name, load[static_cast<std::size_t>(d)]);
   }
 }
 

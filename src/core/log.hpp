@@ -1,10 +1,13 @@
 #pragma once
 // Log: messages to the user, printed once (by rank 0). Warnings and errors always print;
-// info lines are silenced by --quiet. Every rank may call; only rank 0 writes.
+// info lines are silenced by --quiet. Every rank may call; only rank 0 writes. A warning
+// prints once per run: its text again (each simulate checks the same deck) is dropped, and
+// warnOnce drops every later warning under the same key (the same finding with new numbers).
 // The transcript: everything rank 0 prints (info lines even under --quiet, warnings,
 // progress lines, the final error) also goes to OUT/meltdem.log when a run opens one, as
 // LIGGGHTS writes log.liggghts, so a batch job's warnings are not lost with its terminal.
 #include <cstdio>
+#include <set>
 #include <string>
 
 namespace meltdem {
@@ -43,9 +46,12 @@ class Log {
     if (!quiet_) std::printf("%s\n", s.c_str()), std::fflush(stdout);
   }
   void warn(const std::string& s) const {
-    if (!rank0_) return;
+    if (!rank0_ || !warned_.insert(s).second) return;
     Transcript::line("warning: " + s);
     std::fprintf(stderr, "warning: %s\n", s.c_str()), std::fflush(stderr);
+  }
+  void warnOnce(const std::string& key, const std::string& s) const {
+    if (warnedKeys_.insert(key).second) warn(s);
   }
   bool rank0() const { return rank0_; }
   bool quiet() const { return quiet_; }
@@ -53,5 +59,6 @@ class Log {
  private:
   bool rank0_;
   bool quiet_;
+  mutable std::set<std::string> warned_, warnedKeys_;  // rank 0's: other ranks print nothing
 };
 }  // namespace meltdem

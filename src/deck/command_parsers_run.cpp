@@ -19,6 +19,9 @@ std::vector<std::string> namesOf(const cmd::ThermoColumnInfo* begin, const cmd::
 }
 const std::vector<std::string> kStatusColumns = namesOf(std::begin(cmd::kRunColumns), std::end(cmd::kRunColumns));
 const std::vector<std::string> kHeatMembers = namesOf(std::begin(cmd::kHeatColumns), std::end(cmd::kHeatColumns));
+const std::vector<std::string> kInsertionMembers =
+    namesOf(std::begin(cmd::kInsertionColumns), std::end(cmd::kInsertionColumns));
+const std::vector<std::string> kMeshMembers = namesOf(std::begin(cmd::kMeshLoadColumns), std::end(cmd::kMeshLoadColumns));
 constexpr std::int64_t kMaxSteps = 1'000'000'000'000;  // 1e12
 }  // namespace
 
@@ -48,15 +51,20 @@ void parseWriteToTerminalTimestep(ParseContext& c, const CommandLine& cl) {
 }
 
 void parseStatusStyle(ParseContext& c, const CommandLine& cl) {
-  Args a(c, cl, 1, {}, {"the list of columns {time,step,...}"});
+  Args a(c, cl, 1, {}, {"the list of columns {time,step,...}, or all"});
   cmd::StatusStyle s;
   s.loc = a.cmdLoc();
   const Token* t = a.pos(0);
+  if (t && t->kind == TokKind::Word && t->text == cmd::kAllColumns) {
+    s.columns.emplace_back(cmd::kAllColumns);
+    c.out.emplace_back(std::move(s));
+    return;
+  }
   const auto* items = t ? a.listOf(*t, "status_style") : nullptr;
   for (std::size_t i = 0; items && i < items->size(); ++i) {
     const Token::Item& it = (*items)[i];
     const std::string& name = it.text;
-    bool ok = false;
+    bool ok = name == cmd::kAllColumns;
     for (const auto& col : kStatusColumns) ok = ok || col == name;
     if (!ok && name.rfind("id_", 0) == 0) {
       const std::size_t dot = name.rfind('.');
@@ -67,17 +75,15 @@ void parseStatusStyle(ParseContext& c, const CommandLine& cl) {
       }
       const std::string id = name.substr(3, dot - 3), member = name.substr(dot + 1);
       if (c.insertions.find(id) >= 0) {
-        if (member != "inserted" && member != "inserted_mass" && member != "melted") {
+        if (std::find(kInsertionMembers.begin(), kInsertionMembers.end(), member) == kInsertionMembers.end()) {
           c.error(SourceLoc{a.at(it).file, a.at(it).line, a.at(it).col + static_cast<int>(dot) + 1},
-                  "unknown member " + shown(member) + " of insertion " + shown(id), "members are: inserted, inserted_mass, melted");
+                  "unknown member " + shown(member) + " of insertion " + shown(id), "members are: " + joinNames(kInsertionMembers));
           continue;
         }
         s.columns.push_back(name);
         continue;
       }
       // A mesh's load: id_MESH.force_x ... torque_z (ContactModule offers them).
-      static const std::vector<std::string> kMeshMembers = {"force_x", "force_y", "force_z",
-                                                            "torque_x", "torque_y", "torque_z"};
       if (c.heatIds.find(id) < 0 && c.walls.find(id) >= 0) {
         if (std::find(kMeshMembers.begin(), kMeshMembers.end(), member) == kMeshMembers.end()) {
           std::string hint = didYouMean(member, kMeshMembers);
@@ -109,7 +115,7 @@ void parseStatusStyle(ParseContext& c, const CommandLine& cl) {
       ok = true;
     } else if (!ok) {
       std::string hint = didYouMean(name, kStatusColumns);
-      if (hint.empty()) hint = "columns are: " + joinNames(kStatusColumns) + ", or id_ID.member";
+      if (hint.empty()) hint = "columns are: " + joinNames(kStatusColumns) + ", id_ID.member, or all";
       c.error(a.at(it), "unknown status column " + shown(name), hint);
       continue;
     }

@@ -18,8 +18,11 @@ std::string pct(double ratio) {
   std::snprintf(b, sizeof b, "%.4g", 100 * ratio);
   return b;
 }
-std::string partnerName(std::int64_t idB) {
-  return idB < 0 ? "wall " + std::to_string(-1 - idB) : "particle " + std::to_string(idB);
+// The partner of an overlap: a particle id, or -1 - the wall's index, named by its deck id.
+std::string partnerName(std::int64_t idB, const WallList& walls) {
+  if (idB >= 0) return "particle " + std::to_string(idB);
+  const auto k = static_cast<std::size_t>(-1 - idB);
+  return k < walls.size() ? "wall " + walls[k]->name() : "wall " + std::to_string(k);
 }
 }  // namespace
 
@@ -62,9 +65,9 @@ void RunGuards::checkTimestep() {
                      "use a time step below " + fmtG(ck.hertzFraction * tHertz) + " s (hertz_fraction " + fmtG(ck.hertzFraction) +
                          "), lower the particle velocities, or soften youngsModulus (the contact time grows as E^-2/5)");
   if (dt > ck.rayleighFraction * tRay)
-    sc_.log.warn(where.str() + ": time step is " + fmtG(dt / tRay, 3) + " of the Rayleigh time, above rayleigh_fraction " + fmtG(ck.rayleighFraction));
+    sc_.log.warnOnce(where.str() + ":rayleigh", where.str() + ": time step is " + fmtG(dt / tRay, 3) + " of the Rayleigh time, above rayleigh_fraction " + fmtG(ck.rayleighFraction));
   if (dt > ck.hertzFraction * tHertz)
-    sc_.log.warn(where.str() + ": time step is " + fmtG(dt / tHertz, 3) + " of the Hertz contact time, above hertz_fraction " + fmtG(ck.hertzFraction));
+    sc_.log.warnOnce(where.str() + ":hertz", where.str() + ": time step is " + fmtG(dt / tHertz, 3) + " of the Hertz contact time, above hertz_fraction " + fmtG(ck.hertzFraction));
   checkMeltingRemnants(tRay);
 }
 
@@ -103,7 +106,7 @@ void RunGuards::checkMeltingRemnants(double tRayInserted) {
                           fmtG(4.0 / 3.0 * M_PI * rOk * rOk * rOk, 3) + " m^3), or use a time step below " +
                           fmtG(ck.rayleighFraction * g) + " s";
   if (dt > ck.rayleighFraction * g)
-    sc_.log.warn(where.str() + ": " + what + (dt > g ? " (above 1: a loaded remnant would be unstable)" : "") +
+    sc_.log.warnOnce(where.str() + ":remnant", where.str() + ": " + what + (dt > g ? " (above 1: a loaded remnant would be unstable)" : "") +
                  ", above rayleigh_fraction " + fmtG(ck.rayleighFraction) + "; " + fix);
 #else
   (void)tRayInserted;
@@ -157,7 +160,8 @@ void RunGuards::checkOverlap(double globalMaxRatio, std::int64_t step) {
   std::int64_t ids[2] = {st.maxOverlapIdA, st.maxOverlapIdB};
   MPI_Bcast(ids, 2, MPI_INT64_T, worst.rank, sc_.mpi);
   std::ostringstream m;
-  m << "overlap of " << pct(worst.ratio) << " % of the radius between particle " << ids[0] << " and " << partnerName(ids[1])
+  m << "overlap of " << pct(worst.ratio) << " % of the radius between particle " << ids[0] << " and "
+    << partnerName(ids[1], sc_.contact->forces().walls())
     << " at step " << step;
   if (stop) {
     m << " (the limit is " << pct(stopAt) << " %): the contacts are far too soft for this impact; "
@@ -183,7 +187,8 @@ void RunGuards::checkStart(const SourceLoc& loc, double skin) {
     std::int64_t ids[2] = {st.maxOverlapIdA, st.maxOverlapIdB};
     MPI_Bcast(ids, 2, MPI_INT64_T, worst.rank, sc_.mpi);
     std::ostringstream m;
-    m << "particle " << ids[0] << " and " << partnerName(ids[1]) << " overlap by " << pct(worst.value)
+    m << "particle " << ids[0] << " and " << partnerName(ids[1], sc_.contact->forces().walls()) << " overlap by "
+      << pct(worst.value)
       << " % of the radius before the first step (the limit is " << pct(stopAt) << " %)";
     throw InputError(loc, m.str(),
                      "two particles were created in one place or a particle inside a wall: move them apart "

@@ -11,6 +11,7 @@
 #include "parallel/fail_everywhere.hpp"
 #include "sim/schedule.hpp"
 #include "sim/thermo_history.hpp"
+#include "sim/thermo_units.hpp"
 
 namespace meltdem {
 
@@ -19,25 +20,38 @@ void ThermoLog::openColumns() {
   std::vector<std::string> offered;
   for (auto& m : sc_.modules)
     for (auto& c : m->columns()) offered.push_back(c);
+  auto isOffered = [&](const std::string& col) { return std::find(offered.begin(), offered.end(), col) != offered.end(); };
   const std::string heatId = sc_.heat ? "id_" + sc_.heatId() + "." : "";
+  std::vector<std::string> columns;
+  auto addOnce = [&](const std::string& col) {
+    if (std::find(columns.begin(), columns.end(), col) == columns.end()) columns.push_back(col);
+  };
   for (const auto& col : set.statusColumns) {
+    if (col == cmd::kAllColumns) {
+      for (const cmd::ThermoColumnInfo& c : cmd::kRunColumns)
+        if (c.needs == cmd::ColumnNeeds::Run || (c.needs == cmd::ColumnNeeds::Heat && sc_.heat) || isOffered(c.name))
+          addOnce(c.name);
+      for (const auto& c : offered) addOnce(c);
+      continue;
+    }
+    columns.push_back(col);
     if (col == "dt_thermal_fraction" && !sc_.heat)
       throw InputError(set.statusLoc, "status_style column 'dt_thermal_fraction' needs enable_heat_transfer",
                        "remove the column, or add enable_heat_transfer before simulate");
+    if (col == "liquid_level" && !isOffered(col))
+      throw InputError(set.statusLoc, "status_style column 'liquid_level' needs a free surface",
+                       "remove the column, or give enable_cfd_coupling ... liquid_level H");
     if (col.rfind("id_", 0) != 0) continue;
-    if (std::find(offered.begin(), offered.end(), col) != offered.end()) continue;  // a module offers it
+    if (isOffered(col)) continue;
     const auto dot = col.find('.');
     const std::string id = col.substr(3, dot == std::string::npos ? std::string::npos : dot - 3);
     if (!sc_.heat || "id_" + id + "." != heatId)
       throw InputError(set.statusLoc, "status_style column '" + col + "' names no enable_heat_transfer id",
                        sc_.heat ? "the heat transfer id is '" + sc_.heatId() + "'" : "add enable_heat_transfer ... id " + id);
-    if (std::find(offered.begin(), offered.end(), col) == offered.end())
-      throw InputError(set.statusLoc, "status_style column '" + col + "' needs enable_particle_melting",
-                       "add enable_particle_melting minimum_volume V after enable_heat_transfer");
+    throw InputError(set.statusLoc, "status_style column '" + col + "' needs enable_particle_melting",
+                     "add enable_particle_melting minimum_volume V after enable_heat_transfer");
   }
-  columns_ = set.statusColumns;
-  for (const auto& c : offered)
-    if (std::find(columns_.begin(), columns_.end(), c) == columns_.end()) columns_.push_back(c);
+  columns_ = columns;
   // Each set of columns gets its own CSV with its own header: thermo.csv first, then
   // thermo_STEP.csv.
   std::string failure;
@@ -68,6 +82,14 @@ void ThermoLog::openColumns() {
       if (!history.kept) *csv_ << header << "\n";
       csv_->flush();
       if (!*csv_) failure = "cannot write " + path + ": check the output folder (--out)";
+      const std::string unitsPath = (std::filesystem::path(opts_.outDir) / unitsFileOf(name)).string();
+      std::vector<ColumnDoc> docs;
+      for (const auto& col : columns_) docs.push_back(describeColumn(col));
+      sc_.outputs.add(unitsPath);
+      std::ofstream units(unitsPath, std::ios::trunc);
+      units << thermoUnitsText(docs);
+      units.flush();
+      if (!units && failure.empty()) failure = "cannot write " + unitsPath + ": check the output folder (--out)";
       if (history.kept) sc_.log.info(name + " continues from the checkpoint's step " + std::to_string(sc_.step));
       else if (name != "thermo.csv") sc_.log.info("the log columns changed: " + name + " continues the log from step " + std::to_string(sc_.step));
     }
@@ -132,12 +154,11 @@ void ThermoLog::write(bool force) {
   if (sc_.rank == 0) {
     if (csv_) {
       std::string line;
-      char b[64];
       for (const auto& [name, v] : vals) {
-        if (name == "step" || name == "particles") std::snprintf(b, sizeof b, "%lld", static_cast<long long>(v));
-        else if (std::isnan(v)) b[0] = '\0';  // an empty field reads as NaN in pandas and numpy
-        else std::snprintf(b, sizeof b, "%.17g", v);
-        line += (line.empty() ? "" : ",") + std::string(b);
+        std::string field;  // NaN: an empty field, which reads as NaN in pandas and numpy
+        if (name == "step" || name == "particles") field = std::to_string(static_cast<long long>(v));
+        else if (!std::isnan(v)) field = fmtShortest(v);
+        line += (line.empty() ? "" : ",") + field;
       }
       *csv_ << line << "\n";
       csv_->flush();

@@ -1,8 +1,10 @@
 #pragma once
 // The thermo log: one line every write_to_terminal_timestep of simulated time (and at the
 // end of each simulate) to thermo.csv and the terminal, with the columns of status_style
-// (config/thermo_columns.hpp) plus every column the modules always log. When the columns
-// change between simulate commands, thermo.csv is continued by thermo_STEP.csv. A resume
+// (config/thermo_columns.hpp; `all` names every column the run and its modules offer), numbers
+// in the shortest text that reads back to the same double, units and meanings in the sidecar
+// thermo.units (sim/thermo_units.hpp). When the columns change between simulate commands,
+// thermo.csv is continued by thermo_STEP.csv. A resume
 // into the same --out keeps the rows up to the checkpoint of the CSV written at its step and
 // appends after a "# resumed from FILE at step S" line (thermo_history.hpp). Also the
 // per-simulate run records of summary.json (steps, wall time, particle-steps per second).
@@ -29,7 +31,7 @@ class ThermoLog {
   ThermoLog(Scene& scene, RunGuards& guards, ThermoOptions opts) : sc_(scene), guards_(guards), opts_(std::move(opts)) {}
 
   // Checks the requested columns against the table and the modules present (InputError at
-  // status_style), adds the modules' own columns, opens a new CSV when they changed.
+  // status_style), expands `all`, opens a new CSV and its units when the columns changed.
   void openColumns();
   void beginRun(std::int64_t steps);
   // The steps of the deck's simulate commands together, for the progress percentage.

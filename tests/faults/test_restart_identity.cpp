@@ -101,7 +101,9 @@ std::vector<std::pair<long, std::string>> column(const fs::path& csv, const std:
 TEST(RestartIdentity, BareDeckNameResumesWithItsMeshThroughGenerations) {
   const fs::path d = tempDir("generations");
   std::ofstream(d / "floor.stl") << floorStl(0);
-  std::ofstream(d / "run.in") << meshDeck(60, "write_to_terminal_timestep 1e-3\nrestart every_time 1e-3 file cp_%s.h5 keep 20\n"
+  std::ofstream(d / "run.in") << meshDeck(60, "write_to_terminal_timestep 1e-3\n"
+                                              "status_style {time,step,particles,id_floor.force_z}\n"
+                                              "restart every_time 1e-3 file cp_%s.h5 keep 20\n"
                                               "simulate time_steps 800\n");
   ASSERT_EQ(launchIn(d, "run run.in --quiet --out o").code, 0);
   const std::string straight = summaryValue(d / "o", "checksum");

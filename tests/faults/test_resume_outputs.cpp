@@ -89,7 +89,9 @@ TEST(ResumeOutputs, AFullDiskWhileCuttingTheLogBackLeavesItWhole) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to mount a small tmpfs";
   const fs::path d = tempDir("full");
   std::ofstream(d / "run.in") << meltdem::testsupport::packedBedDeck(
-      20, "write_to_terminal_timestep 1e-5\nrestart every_time 1e-3 file cp_%s.h5 keep 10\nsimulate time_steps 400\n");
+      20, "write_to_terminal_timestep 1e-5\nrestart every_time 1e-3 file cp_%s.h5 keep 10\n"
+          "status_style {time,step,particles,ke,mech_energy,mech_energy_drift,momentum_drift,max_overlap_ratio,"
+          "dt_rayleigh_fraction,dt_hertz_fraction,wall_s,steps_per_s}\nsimulate time_steps 400\n");
   ASSERT_EQ(program(d, "run run.in --quiet --out o").code, 0);
   const std::string before = readText(d / "o" / "thermo.csv");
   ASSERT_GT(before.size(), 60000u);

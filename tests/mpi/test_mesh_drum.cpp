@@ -160,7 +160,7 @@ TEST(MeshDrum, RestingBedWeighsOnTheMesh) {
   const std::string stl = dir + "/drum.stl";
   if (rank == 0) writeStlBinary(stl, drumMesh(48));
   MPI_Barrier(MPI_COMM_WORLD);
-  std::string deck = drumDeck(stl, "simulate time 0.3\n");
+  std::string deck = drumDeck(stl, "status_style all\nsimulate time 0.3\n");
   deck.replace(deck.find("mesh_module"), deck.find('\n', deck.find("mesh_module")) - deck.find("mesh_module") + 1, "");
   auto sim = testsupport::runDeck(deck, {}, MPI_COMM_WORLD, dir + "/all");
   const auto& p = sim->particles();

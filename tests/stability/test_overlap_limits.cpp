@@ -2,7 +2,7 @@
 // head-on impact, delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (K. L. Johnson,
 // Contact Mechanics, 1985). Soft
 // spheres (E = 1 MPa, r = 1 mm, rho = 1000) at a relative speed of 1 m/s reach 12 % of the
-// radius: the run warns once, naming both particle ids and the step. At 10 m/s they would
+// radius: the run warns once, naming both particle ids (a wall by its id) and the step. At 10 m/s they would
 // reach 76 %: the run stops past 50 %, naming them. The same for a sphere and a wall.
 #include <gtest/gtest.h>
 
@@ -70,7 +70,7 @@ TEST(OverlapLimits, TenPercentWarnsOnceWithTheIds) {
     ASSERT_LT(theory, 0.5);
     EXPECT_NEAR(got / theory, 1.0, 0.02);  // Hertz is exact for the law; dt resolves t_c in ~180 steps
     EXPECT_EQ(count(err, "warning: overlap"), 1) << "three equal impacts warn once";
-    EXPECT_NE(err.find(wall ? "between particle 1 and wall 0" : "between particle 1 and particle 2"), std::string::npos) << err;
+    EXPECT_NE(err.find(wall ? "between particle 1 and wall floor" : "between particle 1 and particle 2"), std::string::npos) << err;
     EXPECT_NE(err.find("at step"), std::string::npos) << err;
   }
 }
@@ -89,7 +89,7 @@ TEST(OverlapLimits, FiftyPercentStopsNamingThePair) {
       (void)testing::internal::GetCapturedStderr();
       const std::string msg = e.what();
       std::printf("%s stopped at step %lld: %s\n", wall ? "sphere-wall" : "two spheres", static_cast<long long>(lastStep), msg.c_str());
-      EXPECT_NE(msg.find(wall ? "between particle 1 and wall 0" : "between particle 1 and particle 2"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(wall ? "between particle 1 and wall floor" : "between particle 1 and particle 2"), std::string::npos) << msg;
       EXPECT_NE(msg.find("limit is 50 %"), std::string::npos) << msg;
       EXPECT_NE(msg.find("raise youngsModulus"), std::string::npos) << msg;
       // Stopped right after the overlap passed 50 % (checked once per step), not at the end.
@@ -105,4 +105,12 @@ TEST(OverlapLimits, WarningThresholdFromCheckTimestep) {
   testsupport::runDeck(deck(1.0, false, 1, "check_timestep maximum_overlap 0.3\n"));
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_EQ(count(err, "warning: overlap"), 0) << err;
+}
+
+// A warning about the deck prints once, not once per simulate that checks it again.
+TEST(OverlapLimits, TimestepWarningOncePerRun) {
+  testing::internal::CaptureStderr();
+  testsupport::runDeck(deck(0.1, false, 1, "check_timestep rayleigh_fraction 0.001\n") + "simulate time 1e-4\nsimulate time 1e-4\n");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(count(err, "of the Rayleigh time, above rayleigh_fraction 0.001"), 1) << err;
 }
