@@ -99,12 +99,13 @@ target_link_libraries(meltdem PRIVATE meltdem_lib CLI11::CLI11)
 add_dependencies(meltdem meltdem_git_commit)
 set_target_properties(meltdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# cmake --install build/release --prefix DIR: DIR/bin/meltdem, the plotting script beside it,
-# the example decks in DIR/share/meltdem/inputs.
+# cmake --install build/release --prefix DIR: DIR/bin/meltdem, the plotting scripts beside it
+# (their log reader in DIR/share/meltdem/python), the example decks in DIR/share/meltdem/inputs.
 include(GNUInstallDirs)
 install(TARGETS meltdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS scripts/plot_thermo.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME meltdem-plot-thermo)
 install(PROGRAMS scripts/plot_scene.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME meltdem-plot-scene)
+install(FILES scripts/thermo_csv.py DESTINATION ${CMAKE_INSTALL_DATADIR}/meltdem/python)
 install(DIRECTORY inputs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/meltdem/inputs)
 
 if(MELTDEM_BUILD_TESTS)

@@ -1,97 +1,129 @@
 #!/usr/bin/python3
-"""Plot the books of the steel-scrap scene (inputs/scrap_charge.in) from its thermo.csv.
+"""Plot the books of any meltdem run from its log, one panel per group the log holds.
 
-    scripts/plot_scene.py OUT/thermo.csv [-o scene.png] [--heat-id heat]
+    meltdem-plot-scene OUT [-o scene.png] [--heat-id ID] [--title T]
 
-Six panels against time: the particle count; the molten mass, the frozen shell mass
-(solidified_mass) and the pieces' mass; the bath: its liquid inventory (liquid_mass) and
-level; the heat the pieces took by convection from the bath, by conduction from the
-refractory and by radiation (received: -radiated); the mass and energy book errors.
-Prints the figures the README quotes (peak shell mass, melt time, worst book errors).
-Needs python3-matplotlib (Debian).
+OUT is the run's --out folder (thermo.csv and its continuations) or one CSV. Panels, each
+drawn when its columns are in the log: the particle count; the masses (charged by the
+insertions, molten, frozen on, deleted remnants, and what is left in the pieces); the bath
+(its liquid inventory and level); the particle temperatures; the heat the particles took
+(convection, conduction from walls, radiation received, the gas, all sources); the book
+errors; the mechanics (ke, mech_energy) when the log has no heat columns. ID is the id of
+enable_heat_transfer, found from the columns when not given. Prints the final figures of
+each panel. Needs python3-matplotlib (Debian).
 """
 import argparse
-import csv
+import math
+import os
 import sys
 
-import matplotlib
+sys.path.insert(1, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "share", "meltdem", "python"))
+from thermo_csv import read_log  # noqa: E402
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+HEAT_MEMBERS = ("energy_error", "thermal_energy", "mean_temperature", "max_temperature", "heat_in")
 
 
-def column(rows, name):
-    return [float(r[name]) if r[name] != "" else float("nan") for r in rows]
+def heat_id(log):
+    for c in log.columns:
+        if c.startswith("id_") and "." in c and c.rsplit(".", 1)[1] in HEAT_MEMBERS:
+            return c[3:].rsplit(".", 1)[0]
+    return None
+
+
+def last(values):
+    return next((v for v in reversed(values) if not math.isnan(v)), math.nan)
+
+
+def panels(log, h):
+    """(ylabel, [(label, values)], log_y) of each group the log holds."""
+    out = []
+    col = lambda name: log.data[name]  # noqa: E731
+    n = log.rows
+    if log.has("particles"):
+        out.append(("particles", [("particles", col("particles"))], False))
+    charged_cols = [c for c in log.columns if c.startswith("id_") and c.endswith(".inserted_mass")]
+    charged = [sum(log.data[c][i] for c in charged_cols) for i in range(n)] if charged_cols else None
+    m = {k: col(h + k) for k in ("molten_mass", "solidified_mass", "removed_mass") if h and log.has(h + k)}
+    lines = [("charged", charged)] if charged else []
+    lines += [(label, m[k]) for k, label in (("molten_mass", "molten"), ("solidified_mass", "frozen on"),
+                                             ("removed_mass", "deleted remnants")) if k in m]
+    if charged and "molten_mass" in m:
+        # What is left in the pieces: charged, plus the shells frozen on, minus what melted and the remnants.
+        zero = [0.0] * n
+        pieces = [c + s - mo - d for c, s, mo, d in zip(charged, m.get("solidified_mass", zero), m["molten_mass"],
+                                                          m.get("removed_mass", zero))]
+        lines.append(("in the pieces", pieces))
+    if lines:
+        out.append(("mass (kg)", lines, False))
+    lines = []
+    if h and log.has(h + "liquid_mass"):
+        liquid = col(h + "liquid_mass")
+        start = next((v for v in liquid if not math.isnan(v)), 0.0)
+        lines.append((f"liquid - start ({start:.4g} kg)", [v - start for v in liquid]))
+    if lines:
+        out.append(("bath inventory (kg)", lines, False))
+    if log.has("liquid_level"):
+        out.append(("liquid level (m)", [("level", col("liquid_level"))], False))
+    lines = [(k.split("_")[0], col(h + k)) for k in ("min_temperature", "mean_temperature", "max_temperature")
+             if h and log.has(h + k)]
+    if lines:
+        out.append(("particle temperature (K)", lines, False))
+    lines = [(label, [sign * v for v in col(h + k)]) for k, label, sign in (
+        ("convected", "convection from the liquid", 1), ("wall_heat", "conduction from walls", 1),
+        ("radiated", "radiation received", -1), ("gas_heat", "convection from the gas", 1),
+        ("heat_in", "all sources (heat_in)", 1)) if h and log.has(h + k)]
+    if lines:
+        out.append(("heat into the particles (J)", lines, False))
+    lines = [(f"|{k.replace('_', ' ')}|", [abs(v) if v != 0 else math.nan for v in col(h + k)])
+             for k in ("mass_error", "energy_error") if h and log.has(h + k)]
+    if lines:
+        out.append(("book errors", lines, True))
+    if not h:
+        lines = [(k, col(k)) for k in ("ke", "mech_energy") if log.has(k)]
+        if lines:
+            out.append(("energy (J)", lines, False))
+    return out
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("csv")
+    ap.add_argument("log", help="the --out folder or a thermo CSV")
     ap.add_argument("-o", "--output", default="scene.png")
-    ap.add_argument("--heat-id", default="heat", help="the id of enable_heat_transfer")
+    ap.add_argument("--heat-id", default=None, help="the id of enable_heat_transfer (default: from the columns)")
+    ap.add_argument("--title", default=None)
     a = ap.parse_args()
-    with open(a.csv, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        sys.exit(f"{a.csv}: no rows")
-    h = f"id_{a.heat_id}."
-    need = ["time", "particles", "liquid_level"] + [h + c for c in (
-        "molten_mass", "solidified_mass", "removed_mass", "liquid_mass", "convected", "wall_heat", "radiated",
-        "mass_error", "energy_error")]
-    missing = [c for c in need if c not in rows[0]]
-    if missing:
-        sys.exit(f"{a.csv}: no column {', '.join(missing)}; columns are {', '.join(rows[0].keys())}")
-    t = column(rows, "time")
-    inserted = [sum(float(r[k]) for k in r if k.startswith("id_") and k.endswith(".inserted_mass")) for r in rows]
-    molten, solid = column(rows, h + "molten_mass"), column(rows, h + "solidified_mass")
-    removed = column(rows, h + "removed_mass")
-    # The pieces' mass: what was charged, plus the shells frozen on, minus what melted and
-    # the remnants deleted below the minimum size.
-    pieces = [i + s - m - d for i, s, m, d in zip(inserted, solid, molten, removed)]
-    liquid, level = column(rows, h + "liquid_mass"), column(rows, "liquid_level")
-    conv, wall, rad = column(rows, h + "convected"), column(rows, h + "wall_heat"), column(rows, h + "radiated")
-    merr, eerr = column(rows, h + "mass_error"), column(rows, h + "energy_error")
+    log = read_log(a.log)
+    if log.rows == 0:
+        sys.exit(f"{a.log}: no rows")
+    if "time" not in log.data:
+        sys.exit(f"{a.log}: no time column; columns are {', '.join(log.columns)}")
+    hid = a.heat_id or heat_id(log)
+    h = f"id_{hid}." if hid else ""
+    groups = panels(log, h)
+    if not groups:
+        sys.exit(f"{a.log}: none of the columns this plot draws; columns are {', '.join(log.columns)}")
 
-    fig, ax = plt.subplots(5, 1, sharex=True, figsize=(7.5, 12))
-    ax[0].plot(t, column(rows, "particles"), lw=1.5)
-    ax[0].set_ylabel("pieces")
-    ax[1].plot(t, inserted, lw=1.2, ls=":", label="charged")
-    ax[1].plot(t, molten, lw=1.5, label="molten")
-    ax[1].plot(t, solid, lw=1.5, label="frozen on (solidified)")
-    ax[1].plot(t, pieces, lw=1.5, label="in the pieces")
-    ax[1].set_ylabel("mass (kg)")
-    ax[1].legend(fontsize=8)
-    ax[2].plot(t, [x - liquid[0] for x in liquid], lw=1.5, label=f"liquid - start ({liquid[0]:.1f} kg)")
-    ax[2].set_ylabel("bath inventory (kg)")
-    lv = ax[2].twinx()
-    lv.plot(t, [1000 * x for x in level], lw=1.0, color="gray", ls="--", label="level")
-    lv.set_ylabel("level (mm)", color="gray")
-    ax[2].legend(fontsize=8, loc="upper left")
-    ax[3].plot(t, [x / 1e6 for x in conv], lw=1.5, label="convection from the bath")
-    ax[3].plot(t, [x / 1e6 for x in wall], lw=1.5, label="conduction from the refractory")
-    ax[3].plot(t, [-x / 1e6 for x in rad], lw=1.5, label="radiation received")
-    ax[3].set_ylabel("heat into the pieces (MJ)")
-    ax[3].legend(fontsize=8)
-    ax[4].semilogy(t, [abs(x) if x != 0 else float("nan") for x in merr], lw=1.0, label="|mass error|")
-    ax[4].semilogy(t, [abs(x) if x != 0 else float("nan") for x in eerr], lw=1.0, label="|energy error|")
-    ax[4].set_ylabel("book errors")
-    ax[4].legend(fontsize=8)
-    for x in ax:
-        x.grid(alpha=0.3)
-    ax[-1].set_xlabel("time (s)")
-    ax[0].set_title("steel scrap charged into a 1900 K bath")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = log.data["time"]
+    fig, axes = plt.subplots(len(groups), 1, sharex=True, figsize=(7.5, 2.4 * len(groups) + 0.6), squeeze=False)
+    for ax, (ylabel, lines, log_y) in zip(axes[:, 0], groups):
+        for label, values in lines:
+            (ax.semilogy if log_y else ax.plot)(t, values, lw=1.4, label=label)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        if len(lines) > 1:
+            ax.legend(fontsize=8)
+    axes[-1, 0].set_xlabel("time (s)")
+    axes[0, 0].set_title(a.title if a.title is not None else f"meltdem: {a.log}")
     fig.tight_layout()
     fig.savefig(a.output, dpi=110)
-
-    n = column(rows, "particles")
-    charged_end = max(i for i, x in enumerate(inserted) if x < inserted[-1]) + 1 if inserted[-1] > 0 else 0
-    gone = next((t[i] for i in range(charged_end, len(t)) if n[i] == 0), float("nan"))
-    print(f"{a.output}: {len(t)} rows to t = {t[-1]:g} s; charged {inserted[-1]:.3f} kg, molten {molten[-1]:.3f} kg, "
-          f"frozen on {solid[-1]:.3f} kg; pieces' mass peaks at {max(pieces):.3f} kg (t = {t[pieces.index(max(pieces))]:g} s); "
-          f"last piece gone at t = {gone:g} s; bath +{liquid[-1] - liquid[0]:.3f} kg, level {1000 * level[0]:.1f} -> "
-          f"{1000 * level[-1]:.1f} mm; heat in: convection {conv[-1] / 1e6:.3f} MJ, conduction {wall[-1] / 1e6:.4f} MJ, "
-          f"radiation {-rad[-1] / 1e6:.4f} MJ; worst |mass error| {max(abs(x) for x in merr):.2e}, "
-          f"|energy error| {max(abs(x) for x in eerr):.2e}")
+    print(f"{a.output}: {len(groups)} panel(s), {log.rows} rows to t = {last(t):g} s")
+    for ylabel, lines, _ in groups:
+        print(f"  {ylabel}: " + ", ".join(f"{label} {last(values):.6g}" for label, values in lines))
     return 0
 
 

@@ -89,9 +89,10 @@ add_test(NAME paraview.read_dumps
 set_tests_properties(paraview.read_dumps PROPERTIES
   ENVIRONMENT "${MELTDEM_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" LABELS paraview TIMEOUT 300)
 
-# cmake --install puts a working meltdem and its plotting script under a prefix.
+# cmake --install puts a working meltdem and its plotting scripts under a prefix (--help
+# imports their log reader from the prefix's share/meltdem/python).
 add_test(NAME build.install
-  COMMAND bash -c "rm -rf \"$1\" && cmake --install \"$2\" --prefix \"$1\" >/dev/null && \"$1/bin/meltdem\" --version && \"$1/bin/meltdem\" check \"$1/share/meltdem/inputs/impact.in\" && test -x \"$1/bin/meltdem-plot-thermo\""
+  COMMAND bash -c "rm -rf \"$1\" && cmake --install \"$2\" --prefix \"$1\" >/dev/null && \"$1/bin/meltdem\" --version && \"$1/bin/meltdem\" check \"$1/share/meltdem/inputs/impact.in\" && \"$1/bin/meltdem-plot-thermo\" --help >/dev/null && \"$1/bin/meltdem-plot-scene\" --help >/dev/null"
           install_test ${CMAKE_BINARY_DIR}/install-test ${CMAKE_BINARY_DIR})
 set_tests_properties(build.install PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS build TIMEOUT 120)
 
@@ -111,6 +112,12 @@ add_test(NAME study.stefan_front
           --binary $<TARGET_FILE:meltdem> --out ${CMAKE_BINARY_DIR}/stefan-front-quick)
 set_tests_properties(study.stefan_front PROPERTIES
   ENVIRONMENT "${MELTDEM_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" LABELS study TIMEOUT 600)
+
+# The plot helpers on a deck that starts empty and on a hand-written log (headless, seconds).
+add_test(NAME plots.helpers
+  COMMAND ${MELTDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plots/test_plot_helpers.py $<TARGET_FILE:meltdem>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/plot-helpers)
+set_tests_properties(plots.helpers PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV};PYTHONDONTWRITEBYTECODE=1" LABELS unit TIMEOUT 120)
 
 # Every command and keyword the parsers declare appears in docs/deck.md (standard library only).
 add_test(NAME docs.deck_keywords
