@@ -1,5 +1,6 @@
 #include "deck/expr.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <vector>
@@ -12,7 +13,13 @@ namespace meltdem::io {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const char* const kFunctions[] = {"sqrt", "exp", "log", "sin", "cos"};
+struct FunctionInfo {
+  const char* name;
+  int minArgs, maxArgs;  // maxArgs -1: any number from minArgs on
+};
+const FunctionInfo kFunctions[] = {{"sqrt", 1, 1},  {"exp", 1, 1},   {"log", 1, 1},  {"sin", 1, 1},
+                                   {"cos", 1, 1},   {"tan", 1, 1},   {"abs", 1, 1},  {"floor", 1, 1},
+                                   {"ceil", 1, 1},  {"pow", 2, 2},   {"min", 2, -1}, {"max", 2, -1}};
 
 bool isIdentStart(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
 bool isIdentChar(char c) { return isIdentStart(c) || (c >= '0' && c <= '9'); }
@@ -29,11 +36,11 @@ class Parser {
   double parseAll() {
     skip();
     if (pos_ >= t_.size()) fail(pos_, "empty expression", "write a number or a formula");
-    const double v = expr();
+    const double v = conditional();
     skip();
     if (pos_ < t_.size())
       fail(pos_, "unexpected " + shown(t_.substr(pos_, 1)) + " in expression",
-           "expected an operator (+ - * / ^) or the end of the expression");
+           "expected an operator (+ - * / ^ ** < <= > >= == != ? :) or the end of the expression");
     return v;
   }
 
@@ -54,12 +61,53 @@ class Parser {
     }
     return false;
   }
+  bool eat(std::string_view op) {
+    skip();
+    if (t_.substr(pos_, op.size()) != op) return false;
+    pos_ += op.size();
+    return true;
+  }
+  // Inside the branch a conditional does not take, the text is parsed (its syntax and names
+  // must be right) but not evaluated: log(x) under x > 0 ? ... : 0 does not fail for x <= 0.
+  bool live() const { return dry_ == 0; }
   double finite(double v, std::size_t at, const char* what) {
-    if (!std::isfinite(v))
+    if (live() && !std::isfinite(v))
       fail(at, std::string(what) + " gives a non-finite result", "check the operands");
     return v;
   }
 
+  // COND ? A : B (right associative), COND true when non-zero.
+  double conditional() {
+    const double c = comparison();
+    if (!eat('?')) return c;
+    const bool take = c != 0;
+    const double a = branch(take);
+    if (!eat(':')) fail(pos_, "'?' needs its ':'", "write COND ? A : B");
+    const double b = branch(!take);
+    return take ? a : b;
+  }
+  double branch(bool taken) {
+    if (taken) return conditional();
+    ++dry_;
+    const double v = conditional();
+    --dry_;
+    return v;
+  }
+  // A < B, <=, >, >=, ==, !=: 1 when true, 0 when false (no chains: a < b < c is an error).
+  double comparison() {
+    const double a = expr();
+    for (const char* op : {"<=", ">=", "==", "!=", "<", ">"}) {
+      if (!eat(std::string_view(op))) continue;
+      const double b = expr();
+      skip();
+      if (pos_ < t_.size() && (t_[pos_] == '<' || t_[pos_] == '>' || t_.substr(pos_, 2) == "==" || t_.substr(pos_, 2) == "!="))
+        fail(pos_, "comparisons do not chain", "write (a < b) * (b < c) for both");
+      const std::string_view o(op);
+      const bool r = o == "<=" ? a <= b : o == ">=" ? a >= b : o == "==" ? a == b : o == "!=" ? a != b : o == "<" ? a < b : a > b;
+      return r ? 1.0 : 0.0;
+    }
+    return a;
+  }
   double expr() {
     double v = term();
     for (;;) {
@@ -79,7 +127,7 @@ class Parser {
         v = finite(v * unary(), at, "'*'");
       } else if (eat('/')) {
         const double d = unary();
-        if (d == 0) fail(at, "division by zero", "the divisor evaluates to 0");
+        if (live() && d == 0) fail(at, "division by zero", "the divisor evaluates to 0");
         v = finite(v / d, at, "'/'");
       } else {
         return v;
@@ -104,12 +152,15 @@ class Parser {
     const double base = primary();
     skip();
     const std::size_t at = pos_;
-    if (!eat('^')) return base;
+    if (!eat('^') && !eat(std::string_view("**"))) return base;
     const double ex = unary();  // right associative; the exponent may carry a sign
-    if (base == 0 && ex < 0) fail(at, "0 raised to a negative power", "the base evaluates to 0");
+    return raise(base, ex, at, "'^'");
+  }
+  double raise(double base, double ex, std::size_t at, const char* what) {
+    if (live() && base == 0 && ex < 0) fail(at, "0 raised to a negative power", "the base evaluates to 0");
     const double v = std::pow(base, ex);
-    if (std::isnan(v)) fail(at, "'^' of a negative base needs an integer exponent");
-    return finite(v, at, "'^'");
+    if (live() && std::isnan(v)) fail(at, std::string(what) + " of a negative base needs an integer exponent");
+    return finite(v, at, what);
   }
   double primary() {
     skip();
@@ -118,7 +169,7 @@ class Parser {
     const char c = t_[pos_];
     if (c == '(') {
       ++pos_;
-      const double v = expr();
+      const double v = conditional();
       if (!eat(')')) fail(at, "unclosed '('", "add the matching ')'");
       return v;
     }
@@ -135,20 +186,24 @@ class Parser {
       return r.value;
     }
     if (isIdentStart(c)) {
+      // A log value's name may hold dots between its parts (id_heat.molten_mass).
       std::size_t e = pos_;
-      while (e < t_.size() && isIdentChar(t_[e])) ++e;
+      while (e < t_.size() && (isIdentChar(t_[e]) || (t_[e] == '.' && e + 1 < t_.size() && isIdentStart(t_[e + 1])))) ++e;
       const std::string_view name = t_.substr(pos_, e - pos_);
       pos_ = e;
       skip();
       const bool call = pos_ < t_.size() && t_[pos_] == '(';
-      for (const char* f : kFunctions) {
-        if (name != f) continue;
-        if (!call) fail(at, "function " + shown(name) + " needs '('", std::string("write ") + f + "(x)");
-        return function(name, at);
+      for (const FunctionInfo& f : kFunctions) {
+        if (name != f.name) continue;
+        if (!call) fail(at, "function " + shown(name) + " needs '('", std::string("write ") + f.name + (f.minArgs == 1 ? "(x)" : "(x, y)"));
+        return function(f, at);
       }
       if (call) {
-        std::vector<std::string> fs(std::begin(kFunctions), std::end(kFunctions));
-        fail(at, "unknown function " + shown(name), didYouMean(name, fs));
+        std::vector<std::string> fs;
+        for (const FunctionInfo& f : kFunctions) fs.emplace_back(f.name);
+        std::string hint = didYouMean(name, fs);
+        if (hint.empty()) hint = "functions are: " + joinNames(fs);
+        fail(at, "unknown function " + shown(name), hint);
       }
       if (name == "pi") return kPi;
       auto it = vars_.find(name);
@@ -166,27 +221,42 @@ class Parser {
     fail(at, "unexpected " + shown(t_.substr(pos_, 1)) + " in expression",
          "expected a number, a name or '('");
   }
-  double function(std::string_view f, std::size_t at) {
+  double function(const FunctionInfo& info, std::size_t at) {
+    const std::string_view f = info.name;
     eat('(');
-    const double x = expr();
-    if (!eat(')')) fail(pos_, "missing ')' after the argument of " + std::string(f));
+    std::vector<double> args{conditional()};
+    while (eat(',')) args.push_back(conditional());
+    if (!eat(')')) fail(pos_, "missing ')' after the arguments of " + std::string(f));
+    const int n = static_cast<int>(args.size());
+    if (n < info.minArgs || (info.maxArgs >= 0 && n > info.maxArgs))
+      fail(at, std::string(f) + " takes " +
+                   (info.maxArgs < 0 ? "at least " + std::to_string(info.minArgs) : std::to_string(info.minArgs)) +
+                   " argument(s), got " + std::to_string(n));
+    const double x = args[0];
+    if (f == "min") return *std::min_element(args.begin(), args.end());
+    if (f == "max") return *std::max_element(args.begin(), args.end());
+    if (f == "pow") return raise(x, args[1], at, "pow");
     if (f == "sqrt") {
-      if (x < 0) fail(at, "sqrt of a negative number", "the argument evaluates to " + formatNumber(x));
+      if (live() && x < 0) fail(at, "sqrt of a negative number", "the argument evaluates to " + formatNumber(x));
       return std::sqrt(x);
     }
     if (f == "log") {
-      if (x <= 0) fail(at, "log of a number <= 0", "the argument evaluates to " + formatNumber(x));
+      if (live() && x <= 0) fail(at, "log of a number <= 0", "the argument evaluates to " + formatNumber(x));
       return std::log(x);
     }
     if (f == "exp") return finite(std::exp(x), at, "exp");
     if (f == "sin") return std::sin(x);
-    return std::cos(x);
+    if (f == "cos") return std::cos(x);
+    if (f == "tan") return finite(std::tan(x), at, "tan");
+    if (f == "abs") return std::fabs(x);
+    if (f == "floor") return std::floor(x);
+    return std::ceil(x);
   }
 
   std::string_view t_;
   const VarTable& vars_;
   std::size_t pos_ = 0;
-  int depth_ = 0;
+  int depth_ = 0, dry_ = 0;
 };
 
 }  // namespace
@@ -201,8 +271,8 @@ std::variant<double, ExprError> evaluateExpr(std::string_view text, const VarTab
 
 bool isReservedName(std::string_view name) {
   if (name == "pi") return true;
-  for (const char* f : kFunctions)
-    if (name == f) return true;
+  for (const FunctionInfo& f : kFunctions)
+    if (name == f.name) return true;
   return false;
 }
 

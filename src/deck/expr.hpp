@@ -1,8 +1,11 @@
 #pragma once
 // Arithmetic of `variable NAME equal EXPR` and `--var NAME=EXPR`. Contract:
-//   + - * / ^ (right associative, binds tighter than unary minus: -2^2 = -4), unary +/-,
-//   parentheses, sqrt exp log sin cos, the constant pi, decimal numbers, and variables by
-//   bare name. Every intermediate must be finite (1/0, log(-1), 1e999 are errors).
+//   + - * / ^ or ** (right associative, binds tighter than unary minus: -2^2 = -4), unary +/-,
+//   parentheses, comparisons < <= > >= == != (1 or 0, no chains), COND ? A : B (only the
+//   branch taken is evaluated), sqrt exp log sin cos tan abs floor ceil, pow(x, y),
+//   min/max(x, y, ...), the constant pi, decimal numbers, and variables by bare name (a
+//   name may hold dots: id_heat.molten_mass). Every intermediate must be finite (1/0,
+//   log(-1), 1e999 are errors).
 //   Nesting deeper than kMaxExprDepth is an error, so no input can exhaust the stack.
 // Errors carry the byte offset in the expression text of the offending token.
 #include <map>

@@ -120,6 +120,16 @@ TEST(DeckVariables, IntegerValueWorksAsACount) {
   EXPECT_NE(d.resolvedText.find("target_particle_count 10000\n"), std::string::npos);
 }
 
+// The deck line carries the whole expression: commas of min/max, '?' ':' and '**' included.
+// Python: (3 ** 2 if max(1, 2) > 1 else 0) ** 0.5 * min(2, 1, 5) * 1e-7 = 3e-07.
+TEST(DeckVariables, FunctionsAndConditionalsOnADeckLine) {
+  const auto d = parse(kPre +
+                       "variable a equal max(1, 2) > 1 ? 3 ** 2 : log(-1)\n"
+                       "variable b equal pow(a, 0.5) * min(floor(2.7), ceil(0.2), abs(-5)) * 1e-7\n"
+                       "simulation_timestep ${b}\n");
+  EXPECT_DOUBLE_EQ(lastDt(d), 3e-7);
+}
+
 TEST(DeckVariables, BracedReferenceInsideExpressionAndMidWord) {
   const auto d = parse(kPre + "variable a equal 3\nvariable b equal ${a}^2 + a\nsimulation_timestep ${b}e-7\n");
   EXPECT_DOUBLE_EQ(lastDt(d), 12e-7);
