@@ -23,6 +23,21 @@ inline constexpr double kMaxAngularSpeed = 1e10;
 inline constexpr double kMaxMass = 1e27;
 // Temperatures (the core of the Sun is 1.6e7 K): T^4 of radiation stays finite.
 inline constexpr double kMaxTemperature = 1e9;
+// Thermal conductivity (diamond is 2.2e3 W/(m K), the best known solids below 1e4).
+inline constexpr double kMaxConductivity = 1e6;
+// Heat transfer coefficient (boiling and condensation reach 1e5 W/(m^2 K)).
+inline constexpr double kMaxHeatTransferCoefficient = 1e9;
+// Specific heat (hydrogen is 1.4e4 J/(kg K)).
+inline constexpr double kMaxSpecificHeat = 1e6;
+// A heat capacity given whole (a fluid cell's, J/K): the largest mass at the largest specific
+// heat, so the cell's energy C x T stays finite.
+inline constexpr double kMaxHeatCapacity = kMaxMass * kMaxSpecificHeat;
+// Latent heat (water's heat of vaporisation is 2.3e6 J/kg, tungsten's 4.5e6 J/kg).
+inline constexpr double kMaxLatentHeat = 1e9;
+// A heat source on one particle, either sign (the world's power plants together: 1e13 W).
+inline constexpr double kMaxPower = 1e20;
+// Dynamic viscosity (pitch is 2e8 Pa s, glass at its transition 1e12 Pa s).
+inline constexpr double kMaxViscosity = 1e15;
 // Particle ids: the ids meltdem numbers after the largest one given stay below INT64_MAX
 // (and apart from the contact histories' markers).
 inline constexpr long long kMaxParticleId = 1LL << 62;

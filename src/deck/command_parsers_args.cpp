@@ -29,6 +29,9 @@ Range symmetric(double bound, const char* unit) {
 Range upTo(double bound, const char* unit) {
   return Range{0, bound, true, false, "in (0, " + formatNumber(bound) + "] " + unit, kPhysicalWhy};
 }
+Range fromZero(double bound, const char* unit) {
+  return Range{0, bound, false, false, "in [0, " + formatNumber(bound) + "] " + unit, kPhysicalWhy};
+}
 }  // namespace
 
 Range lengthRange() { return symmetric(limits::kMaxLength, "m"); }
@@ -37,8 +40,17 @@ Range densityRange() { return upTo(limits::kMaxDensity, "kg/m^3"); }
 Range modulusRange() { return upTo(limits::kMaxModulus, "Pa"); }
 Range speedRange() { return symmetric(limits::kMaxSpeed, "m/s (the speed of light)"); }
 Range angularSpeedRange() { return symmetric(limits::kMaxAngularSpeed, "rad/s"); }
-Range massRange() { return Range{0, limits::kMaxMass, false, false, "in [0, " + formatNumber(limits::kMaxMass) + "] kg", kPhysicalWhy}; }
+Range massRange() { return fromZero(limits::kMaxMass, "kg"); }
 Range temperatureRange() { return upTo(limits::kMaxTemperature, "K"); }
+Range temperatureOrZero() { return fromZero(limits::kMaxTemperature, "K"); }
+Range speedBound() { return upTo(limits::kMaxSpeed, "m/s (the speed of light)"); }
+Range conductivityRange() { return upTo(limits::kMaxConductivity, "W/(m K)"); }
+Range htcRange() { return fromZero(limits::kMaxHeatTransferCoefficient, "W/(m^2 K)"); }
+Range specificHeatRange() { return upTo(limits::kMaxSpecificHeat, "J/(kg K)"); }
+Range heatCapacityRange() { return upTo(limits::kMaxHeatCapacity, "J/K"); }
+Range latentHeatRange() { return upTo(limits::kMaxLatentHeat, "J/kg"); }
+Range powerRange() { return symmetric(limits::kMaxPower, "W"); }
+Range viscosityRange() { return upTo(limits::kMaxViscosity, "Pa s"); }
 
 namespace {
 

@@ -43,6 +43,15 @@ Range speedRange();          // |v| <= kMaxSpeed per component
 Range angularSpeedRange();   // |w| <= kMaxAngularSpeed per component
 Range massRange();           // [0, kMaxMass]
 Range temperatureRange();    // (0, kMaxTemperature]
+Range temperatureOrZero();   // [0, kMaxTemperature] (a surroundings' temperature may be 0 K)
+Range speedBound();          // (0, kMaxSpeed] (a characteristic speed)
+Range conductivityRange();   // (0, kMaxConductivity]
+Range htcRange();            // [0, kMaxHeatTransferCoefficient]
+Range specificHeatRange();   // (0, kMaxSpecificHeat]
+Range heatCapacityRange();   // (0, kMaxHeatCapacity] (J/K, a whole body's)
+Range latentHeatRange();     // (0, kMaxLatentHeat]
+Range powerRange();          // |P| <= kMaxPower
+Range viscosityRange();      // (0, kMaxViscosity]
 
 struct KeySpec {
   std::string_view name;

@@ -27,7 +27,7 @@ void parseContactModel(ParseContext& c, const CommandLine& cl, bool wall) {
   if (normal && m.normal == cmd::NormalModel::Hertz)
     a.notApplicable("characteristic_velocity", "'normal hertz'",
                     "characteristic_velocity sets the stiffness of 'normal hooke' only");
-  else if (auto v = a.number("characteristic_velocity", positive()))
+  else if (auto v = a.number("characteristic_velocity", speedBound()))
     m.characteristicVelocity = *v;
   c.out.emplace_back(std::move(m));
 }

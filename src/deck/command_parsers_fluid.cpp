@@ -60,7 +60,7 @@ void readGas(ParseContext& c, Args& a, cmd::EnableCfdCoupling& f) {
   if (!a.has("liquid_level") && !a.mistyped("liquid_level"))
     c.error(g.loc, "gas_temperature sets the gas above the liquid's level, but no liquid_level is given",
             "add 'liquid_level H' (with fluid_density), or drop the gas keywords: without a level the fluid is everywhere");
-  if (auto v = a.number("gas_temperature", positive())) g.temperature = *v;
+  if (auto v = a.number("gas_temperature", temperatureRange())) g.temperature = *v;
   const Token* htc = a.keyToken("gas_heat_transfer_coefficient");
   const Token* ranz = a.keyToken("gas_ranz_marshall");
   if (htc && ranz) {
@@ -73,15 +73,15 @@ void readGas(ParseContext& c, Args& a, cmd::EnableCfdCoupling& f) {
             "e.g. gas_heat_transfer_coefficient 30, or gas_ranz_marshall gas_conductivity 0.08 gas_viscosity 5e-5 "
             "gas_density 0.3 gas_heat_capacity 1200");
   }
-  if (auto h = a.number("gas_heat_transfer_coefficient", nonNegative())) g.heatTransferCoefficient = *h;
+  if (auto h = a.number("gas_heat_transfer_coefficient", htcRange())) g.heatTransferCoefficient = *h;
   if (ranz) {
     g.htcModel = cmd::HeatTransferCoefficientModel::RanzMarshall;
     for (const char* k : kGasProps) a.requireFor(k, *ranz);
-    if (auto v = a.number("gas_conductivity", positive())) g.conductivity = *v;
-    if (auto v = a.number("gas_viscosity", positive())) g.viscosity = *v;
-    if (auto v = a.number("gas_density", positive())) g.density = *v;
-    if (auto v = a.number("gas_heat_capacity", positive())) g.heatCapacity = *v;
-    if (auto v = a.vec3("gas_velocity")) g.velocity = *v;
+    if (auto v = a.number("gas_conductivity", conductivityRange())) g.conductivity = *v;
+    if (auto v = a.number("gas_viscosity", viscosityRange())) g.viscosity = *v;
+    if (auto v = a.number("gas_density", densityRange())) g.density = *v;
+    if (auto v = a.number("gas_heat_capacity", specificHeatRange())) g.heatCapacity = *v;
+    if (auto v = a.vec3("gas_velocity", speedRange())) g.velocity = *v;
   } else if (!a.mistyped("gas_ranz_marshall")) {
     for (const char* k : kGasProps)
       a.notApplicable(k, "enable_cfd_coupling without 'gas_ranz_marshall'",
@@ -132,7 +132,7 @@ void parseSet(ParseContext& c, const CommandLine& cl) {
   }
   if (source && !temp) {
     s.property = cmd::ParticleProperty::HeatSource;
-    if (auto v = a.number("heat_source", anyNumber())) s.value = *v;
+    if (auto v = a.number("heat_source", powerRange())) s.value = *v;
   } else if (auto v = a.number("temperature", temperatureRange())) {
     s.value = *v;
   }
@@ -195,23 +195,23 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
             "e.g. heat_transfer_coefficient 100, or ranz_marshall fluid_conductivity KF fluid_viscosity MU "
             "fluid_density RHOF fluid_heat_capacity CF fluid_velocity (vx,vy,vz)");
   }
-  if (auto h = a.number("heat_transfer_coefficient", nonNegative())) f.heatTransferCoefficient = *h;
+  if (auto h = a.number("heat_transfer_coefficient", htcRange())) f.heatTransferCoefficient = *h;
   if (ranz) {
     f.htcModel = cmd::HeatTransferCoefficientModel::RanzMarshall;
     for (const char* k : kRanz) a.requireFor(k, *ranz);
-    if (auto v = a.number("fluid_conductivity", positive())) f.fluidConductivity = *v;
-    if (auto v = a.number("fluid_viscosity", positive())) f.fluidViscosity = *v;
-    if (auto v = a.number("fluid_density", positive())) f.fluidDensity = *v;
-    if (auto v = a.number("fluid_heat_capacity", positive())) f.fluidHeatCapacity = *v;
-    if (auto v = a.vec3("fluid_velocity")) f.fluidVelocity = *v;
+    if (auto v = a.number("fluid_conductivity", conductivityRange())) f.fluidConductivity = *v;
+    if (auto v = a.number("fluid_viscosity", viscosityRange())) f.fluidViscosity = *v;
+    if (auto v = a.number("fluid_density", densityRange())) f.fluidDensity = *v;
+    if (auto v = a.number("fluid_heat_capacity", specificHeatRange())) f.fluidHeatCapacity = *v;
+    if (auto v = a.vec3("fluid_velocity", speedRange())) f.fluidVelocity = *v;
   } else if (!a.mistyped("ranz_marshall")) {
     for (const char* k : kRanzOnly)
       a.notApplicable(k, "enable_cfd_coupling without 'ranz_marshall'",
                       "the fluid properties are the inputs of 'ranz_marshall'; with "
                       "'heat_transfer_coefficient' h is constant");
-    if (auto v = a.number("fluid_viscosity", positive())) f.fluidViscosity = *v;
-    if (auto v = a.number("fluid_density", positive())) f.fluidDensity = *v;
-    if (auto v = a.vec3("fluid_velocity")) f.fluidVelocity = *v;
+    if (auto v = a.number("fluid_viscosity", viscosityRange())) f.fluidViscosity = *v;
+    if (auto v = a.number("fluid_density", densityRange())) f.fluidDensity = *v;
+    if (auto v = a.vec3("fluid_velocity", speedRange())) f.fluidVelocity = *v;
   }
   if (a.has("fluid_density")) {
     f.forces = true;
@@ -220,7 +220,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
       a.notApplicable(k, "enable_cfd_coupling without 'fluid_density'",
                       "buoyancy and drag need the liquid's density: add 'fluid_density RHOF'");
   }
-  f.liquidLevel = a.number("liquid_level", anyNumber());
+  f.liquidLevel = a.number("liquid_level", lengthRange());
   f.levelCrossSection = a.number("liquid_cross_section", positive());
   if (const Token* t = a.keyToken("liquid_cross_section"); t && f.forces && !a.has("liquid_level"))
     c.error(a.at(*t), "liquid_cross_section makes the liquid level rise, but no liquid_level is given",
@@ -242,9 +242,9 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
               "drop cell_heat_capacity (the fluid is then held at fluid_temperature), or drop liquid_emissivity");
   }
   readGas(c, a, f);
-  f.cellSize = a.number("cell_size", positive());
+  f.cellSize = a.number("cell_size", positiveLength());
   if (auto v = a.number("initial_liquid_mass", massRange())) f.initialLiquidMass = *v;
-  f.cellHeatCapacity = a.number("cell_heat_capacity", positive());
+  f.cellHeatCapacity = a.number("cell_heat_capacity", heatCapacityRange());
   if (!ranz && !a.mistyped("ranz_marshall") && a.has("fluid_heat_capacity")) {
     const Token* fhc = a.keyToken("fluid_heat_capacity");
     if (const Token* chc = a.keyToken("cell_heat_capacity")) {
@@ -254,7 +254,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
               "keep one of them (J/K per cell); with ranz_marshall, fluid_heat_capacity is the fluid's "
               "specific heat (J/(kg K)) instead");
     } else {
-      f.cellHeatCapacity = a.number("fluid_heat_capacity", positive());
+      f.cellHeatCapacity = a.number("fluid_heat_capacity", heatCapacityRange());
     }
   }
   if (!c.cfd) c.cfd = f.loc;

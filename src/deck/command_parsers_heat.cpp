@@ -102,7 +102,7 @@ void parseEnableHeatTransfer(ParseContext& c, const CommandLine& cl) {
     h.emissivity = a.number("emissivity", Range{0, 1, false, false, "in [0, 1]", {}});
     // Touching spheres are 2 mean radii apart: a smaller value would exclude every pair.
     if (auto r = a.number("max_relative_radius", Range{2, 1e3, false, false, "in [2, 1000]", {}})) h.maxRelativeRadius = *r;
-    h.surroundingsTemperature = a.number("surroundings_temperature", nonNegative());
+    h.surroundingsTemperature = a.number("surroundings_temperature", temperatureOrZero());
     if (auto k = a.integer("radiation_interval", 1, 1'000'000)) {
       h.radiationInterval = static_cast<int>(*k);
       h.radiationIntervalLoc = a.at(*a.value("radiation_interval"));
@@ -137,7 +137,7 @@ void parseEnableParticleMelting(ParseContext& c, const CommandLine& cl) {
     c.error(m.loc, "enable_particle_melting needs 'minimum_volume V' or 'minimum_radius R'",
             "one of them is mandatory, e.g. minimum_volume 1e-11");
   m.minimumVolume = a.number("minimum_volume", positive());
-  m.minimumRadius = a.number("minimum_radius", positive());
+  m.minimumRadius = a.number("minimum_radius", positiveLength());
   if (auto y = a.yesNo("disable_conduction")) m.disableConduction = *y;
   if (auto y = a.yesNo("enable_liquid_solidification")) {
     m.enableLiquidSolidification = *y;

@@ -83,11 +83,11 @@ void parseMaterialProperties(ParseContext& c, const CommandLine& cl) {
   if (auto v = a.number("coefficientRestitution", openClosed(0, 1))) p.coefficientRestitution = *v;
   if (auto v = a.number("coefficientFriction", nonNegative())) p.coefficientFriction = *v;
   if (auto v = a.number("coefficientRollingFriction", nonNegative())) p.coefficientRollingFriction = *v;
-  p.thermalConductivity = a.number("thermalConductivity", positive());
-  p.thermalCapacity = a.number("thermalCapacity", positive());
+  p.thermalConductivity = a.number("thermalConductivity", conductivityRange());
+  p.thermalCapacity = a.number("thermalCapacity", specificHeatRange());
   p.youngsModulusOriginal = a.number("youngsModulusOriginal", modulusRange());
-  p.latentHeat = a.number("latentHeat", positive());
-  p.Tmelt = a.number("Tmelt", positive());
+  p.latentHeat = a.number("latentHeat", latentHeatRange());
+  p.Tmelt = a.number("Tmelt", temperatureRange());
   p.emissivity = a.number("emissivity", Range{0, 1, false, false, "in [0, 1]", {}});
   c.out.emplace_back(std::move(p));
 }

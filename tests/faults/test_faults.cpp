@@ -242,18 +242,19 @@ std::string summaryChecksum(const fs::path& out) {
 
 }  // namespace
 
-// The heat sub-cycle count of a conductivity of 1e17 W/(m K) is about 1e10, beyond an int: it
-// is refused before step 1 at enable_heat_transfer, with the count and the remedy. The
-// count is checked against physics the code does not compute this way: the contact
-// conductance is proportional to the conductivity, so 1e17 needs ten times the sub-steps
-// of 1e16 (to 1e-6 relative: the ceiling adds at most one sub-step in ~1e9).
+// The heat sub-cycle count of a conductivity of 1e5 W/(m K) and a specific heat of 8e-10
+// J/(kg K) (as fast as 1e17 and 800) is about 1e10, beyond an int: it is refused before step
+// 1 at enable_heat_transfer, with the count and the remedy. The count is checked against
+// physics the code does not compute this way: the sub-step is proportional to the heat
+// capacity over the contact conductance, so a specific heat of 8e-10 needs ten times the
+// sub-steps of 8e-9 (to 1e-6 relative: the ceiling adds at most one sub-step in ~1e9).
 TEST(Faults, HeatSubCycleCountBeyondAnIntIsRefusedAtTheDeck) {
   const fs::path d = tempDir("subcycles");
   double counts[2] = {0, 0};
-  const char* k[2] = {"1e17", "1e16"};
+  const char* cp[2] = {"8e-10", "8e-9"};
   for (int c = 0; c < 2; ++c) {
     const std::string in = (d / ("k" + std::to_string(c) + ".in")).string();
-    std::ofstream(in) << pairDeck(std::string(" thermalConductivity ") + k[c] + " thermalCapacity 800",
+    std::ofstream(in) << pairDeck(std::string(" thermalConductivity 1e5 thermalCapacity ") + cp[c],
                                   "enable_heat_transfer initial_particle_temperature 300\nsimulate time_steps 10\n");
     const Result r = launch("run " + in + " --quiet --out " + (d / ("o" + std::to_string(c))).string(), 2);
     EXPECT_EQ(r.code, 1) << r.output;

@@ -195,7 +195,7 @@ TEST(DeckCommands2, FluidHeatCapacityMeaningFollowsRanzMarshall) {
   EXPECT_DOUBLE_EQ(perCell.fluidHeatCapacity, 0);
   expectOne(e + "cell_heat_capacity 25 fluid_heat_capacity 25\n", "deck.in:6:94",
             {"'fluid_heat_capacity' and 'cell_heat_capacity' both set the heat capacity per fluid cell", "keep one"});
-  expectOne(e + "fluid_heat_capacity 0\n", "deck.in:6:92", {"'fluid_heat_capacity' must be > 0"});
+  expectOne(e + "fluid_heat_capacity 0\n", "deck.in:6:92", {"'fluid_heat_capacity' must be in (0, 1e+33] J/K"});
   const auto& ranz = nth<cmd::EnableCfdCoupling>(parse(
       kHeat + "enable_cfd_coupling fluid_temperature 300 ranz_marshall fluid_conductivity 0.6 fluid_viscosity 1e-3 "
               "fluid_density 1000 fluid_heat_capacity 4180 fluid_velocity (0,0,0) cell_heat_capacity 7\n"));
@@ -358,14 +358,14 @@ TEST(DeckCommands2, CfdValues) {
   expectOne(e + "fluid_temperature 0 heat_transfer_coefficient 10\n", "deck.in:6:39",
             {"'fluid_temperature' must be in (0, 1000000000] K"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient -1\n", "deck.in:6:69",
-            {"'heat_transfer_coefficient' must be >= 0, got '-1'"});
+            {"'heat_transfer_coefficient' must be in [0, 1000000000] W/(m^2 K), got '-1'"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 cell_size 0\n", "deck.in:6:82",
-            {"'cell_size' must be > 0"});
+            {"'cell_size' must be in (0, 1000000] m"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 initial_liquid_mass -1\n", "deck.in:6:92",
             {"'initial_liquid_mass' must be in [0, 1e+27] kg"});
   expectNone(e + "fluid_temperature 300 heat_transfer_coefficient 10 initial_liquid_mass 0\n");
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 cell_heat_capacity 0\n", "deck.in:6:91",
-            {"'cell_heat_capacity' must be > 0"});
+            {"'cell_heat_capacity' must be in (0, 1e+33] J/K"});
   expectOne(e + "fluid_temperature 300 heat_transfer_coefficient 10 cell_size\n", "deck.in:6:72",
             {"missing value for keyword 'cell_size'"});
 }
@@ -414,7 +414,7 @@ TEST(DeckCommands2, CfdGasKeywords) {
             "deck.in:6:126", {"'gas_ranz_marshall' needs the keyword 'gas_heat_capacity'"});
   expectOne(l + "gas_temperature 900 gas_heat_transfer_coefficient 30 gas_ranz_marshall\n", "deck.in:6:159",
             {"not both"});
-  expectOne(l + "gas_temperature 0 gas_heat_transfer_coefficient 30\n", "deck.in:6:122", {"'gas_temperature' must be > 0"});
+  expectOne(l + "gas_temperature 0 gas_heat_transfer_coefficient 30\n", "deck.in:6:122", {"'gas_temperature' must be in (0, 1000000000] K"});
 }
 
 TEST(DeckCommands2, CfdBedAndLevelKeywords) {
@@ -439,16 +439,16 @@ TEST(DeckCommands2, CfdRanzMarshallSubKeywords) {
   for (const auto& d : ds) EXPECT_EQ(d.loc.str(), "deck.in:6:43");
   EXPECT_NE(ds[4].message.find("fluid_velocity"), std::string::npos);
   const std::string ok = "fluid_viscosity 1e-3 fluid_density 1000 fluid_heat_capacity 4180 fluid_velocity (0,0,0)";
-  expectOne(e + "fluid_conductivity 0 " + ok + "\n", "deck.in:6:76", {"'fluid_conductivity' must be > 0"});
+  expectOne(e + "fluid_conductivity 0 " + ok + "\n", "deck.in:6:76", {"'fluid_conductivity' must be in (0, 1000000] W/(m K)"});
   expectOne(e + "fluid_conductivity 0.6 fluid_viscosity -1 fluid_density 1000 fluid_heat_capacity 4180 "
                 "fluid_velocity (0,0,0)\n",
-            "deck.in:6:96", {"'fluid_viscosity' must be > 0"});
+            "deck.in:6:96", {"'fluid_viscosity' must be in (0, 1000000000000000] Pa s"});
   expectOne(e + "fluid_conductivity 0.6 fluid_viscosity 1e-3 fluid_density 0 fluid_heat_capacity 4180 "
                 "fluid_velocity (0,0,0)\n",
-            "deck.in:6:115", {"'fluid_density' must be > 0"});
+            "deck.in:6:115", {"'fluid_density' must be in (0, 1000000000] kg/m^3"});
   expectOne(e + "fluid_conductivity 0.6 fluid_viscosity 1e-3 fluid_density 1000 fluid_heat_capacity 0 "
                 "fluid_velocity (0,0,0)\n",
-            "deck.in:6:140", {"'fluid_heat_capacity' must be > 0"});
+            "deck.in:6:140", {"'fluid_heat_capacity' must be in (0, 1000000] J/(kg K)"});
   expectOne(e + "fluid_conductivity 0.6 fluid_viscosity 1e-3 fluid_density 1000 fluid_heat_capacity 4180 "
                 "fluid_velocity (0,0)\n",
             "deck.in:6:160", {"'fluid_velocity' needs 3 components"});
@@ -559,8 +559,8 @@ TEST(DeckCommands2, LiquidSolidificationNeedsCfdCouplingAnywhere) {
 
 TEST(DeckCommands2, MeltingMinimumSizes) {
   expectOne(kHeat + "enable_particle_melting minimum_volume 0\n", "deck.in:6:40", {"'minimum_volume' must be > 0"});
-  expectOne(kHeat + "enable_particle_melting minimum_radius -1e-3\n", "deck.in:6:40", {"'minimum_radius' must be > 0"});
-  expectOne(kHeat + "enable_particle_melting minimum_radius 0\n", "deck.in:6:40", {"'minimum_radius' must be > 0"});
+  expectOne(kHeat + "enable_particle_melting minimum_radius -1e-3\n", "deck.in:6:40", {"'minimum_radius' must be in (0, 1000000] m"});
+  expectOne(kHeat + "enable_particle_melting minimum_radius 0\n", "deck.in:6:40", {"'minimum_radius' must be in (0, 1000000] m"});
 }
 
 }  // namespace

@@ -137,7 +137,7 @@ TEST(DeckErrors, MaterialRangesAreChecked) {
   expectOne(base + "coefficientFriction -0.1 density 1 youngsModulus 2e11 poissonsRatio 0.3 coefficientRestitution 0.9\n",
             "deck.in:2:47", {"'coefficientFriction' must be >= 0"});
   expectOne(base + "density 1 youngsModulus 2e11 poissonsRatio 0.3 coefficientRestitution 0.9 coefficientFriction 0.5 Tmelt -5\n",
-            "deck.in:2:131", {"'Tmelt' must be > 0, got '-5'"});
+            "deck.in:2:131", {"'Tmelt' must be in (0, 1000000000] K, got '-5'"});
 }
 
 TEST(DeckErrors, NanInfAndHugeNumbersAreRejected) {
