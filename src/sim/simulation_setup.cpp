@@ -22,6 +22,7 @@
 #include "walls/primitive_wall.hpp"
 #include "walls/stl_file.hpp"
 #include "sim/add_particle.hpp"
+#include "sim/mesh_file.hpp"
 #include "sim/simulation.hpp"
 
 namespace meltdem {
@@ -66,7 +67,7 @@ void checkBinCells(const cmd::MeshWall& c, const TriangleMesh& mesh, double cell
                    "scale 0.001), or cut the mesh to the part the particles can reach");
 }
 
-// Every rank reads the whole file (the mesh is small beside the particles); the reader's
+// Every rank parses the whole file (the mesh is small beside the particles); the reader's
 // warnings are printed once, by the log's rank. Errors point at the deck line.
 std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vector<cmd::ParticleTemplate>& templates,
                                           const Log& log, std::vector<io::SourceFile>& filesRead) {
@@ -75,17 +76,12 @@ std::shared_ptr<const Wall> buildMeshWall(const cmd::MeshWall& c, const std::vec
   tf.rotationAxis = c.rotationAxis;
   tf.rotationDegrees = c.rotationDegrees;
   tf.translate = c.translate;
-  // Through the run's file source, as every deck file: each rank parses rank 0's bytes.
-  std::string bytes, why;
-  if (!io::readWholeFile(c.file, bytes, why))
-    throw InputError(c.loc, "mesh " + c.name + ": cannot read " + c.file + ": " + why, "paths are relative to the folder of the deck file");
   StlReadResult r;
   try {
-    r = parseStl(bytes, c.file, tf);
+    r = readMeshFile(c.file, tf);
   } catch (const InputError& e) {
     throw meshError(c, e);
   }
-  r.contentHash = contentHash(bytes);
   io::noteSourceFile(filesRead, c.file, r.contentHash);
   for (const StlWarning& w : r.warnings) log.warn(w.message);
   if (r.mesh.triangles.empty()) throw InputError(c.loc, "mesh " + c.name + ": " + c.file + " holds no triangles");

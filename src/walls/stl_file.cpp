@@ -4,19 +4,16 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <unordered_map>
 
-#include "core/content_hash.hpp"
 #include "core/errors.hpp"
 
 namespace meltdem {
@@ -397,28 +394,6 @@ StlReadResult parseStl(const std::string& bytes, const std::string& name,
            std::to_string(n) + " facets its header announces (expected " + std::to_string(want) +
            " bytes)",
        "the file is corrupt or not an STL; export it again");
-}
-
-StlReadResult readStl(const std::string& path, const StlTransform& transform) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    fail(path, 0, 0, "STL file not found",
-         "check the path; a relative path is taken from the working directory");
-  if (std::filesystem::is_directory(status))
-    fail(path, 0, 0, "STL path is a directory, not a file", "name the .stl file itself");
-  // A pipe nobody writes to would block the read for ever, and each rank would get other bytes.
-  if (!std::filesystem::is_regular_file(status))
-    fail(path, 0, 0, "STL path is not a regular file (a pipe or a device)", "copy the mesh into a .stl file and name that");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    fail(path, 0, 0, std::string("cannot open the STL file: ") + std::strerror(errno),
-         "check the file's read permission");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(path, 0, 0, "error while reading the STL file", "check the file and the disk");
-  StlReadResult r = parseStl(bytes, path, transform);
-  r.contentHash = meltdem::contentHash(bytes);
-  return r;
 }
 
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// STL reader: ASCII or binary, told apart by the content, never by the extension.
+// STL parser: ASCII or binary, told apart by the content, never by the extension.
 //   * binary when the file is at least 84 bytes and its length is exactly 84 + 50 n, n being
 //     the triangle count at byte 80 (this holds for binary files whose 80-byte header starts
 //     with "solid", and practically never for text);
@@ -51,15 +51,15 @@ struct StlReadResult {
   // index in mesh.triangles -> 1-based facet number in the file (drops shift the numbering)
   std::vector<int> facetOfTriangle;
   std::vector<StlWarning> warnings;  // one per dropped degenerate facet
-  std::string contentHash;           // readStl: of the bytes read (core/content_hash.hpp)
+  std::string contentHash;           // of the bytes parsed, set by the reader (sim/mesh_file.hpp)
 };
 
 // Relative area below which a triangle counts as degenerate (see above). Single-precision
 // coordinates resolve about 6e-8 L, so a genuine triangle is far above this.
 inline constexpr double kDegenerateArea = 1e-14;
 
-StlReadResult readStl(const std::string& path, const StlTransform& transform = {});
-// The same from bytes already in memory; `name` is used in messages.
+// The triangles of an STL file's bytes (the program reads the file through its one file
+// path, sim/mesh_file.hpp); `name` is used in messages.
 StlReadResult parseStl(const std::string& bytes, const std::string& name,
                        const StlTransform& transform = {});
 

@@ -16,6 +16,7 @@
 
 #include "core/errors.hpp"
 #include "core/rng.hpp"
+#include "sim/mesh_file.hpp"
 #include "walls/stl_file.hpp"
 
 using namespace meltdem;
@@ -135,7 +136,7 @@ TEST(StlFile, AsciiAndBinaryCopiesReadToTheSameTriangles) {
     const std::string b = (tempDir() / "same.binary.stl").string();
     writeStlAscii(a, m);
     writeStlBinary(b, m);
-    const StlReadResult ra = readStl(a), rb = readStl(b);
+    const StlReadResult ra = readMeshFile(a), rb = readMeshFile(b);
     EXPECT_EQ(ra.format, StlFormat::Ascii);
     EXPECT_EQ(rb.format, StlFormat::Binary);
     ASSERT_EQ(ra.mesh.triangles.size(), m.triangles.size());
@@ -182,19 +183,19 @@ TEST(StlFile, BinaryWhoseHeaderStartsWithSolidIsReadAsBinary) {
       binaryHeader("solid exported by a CAD tool that starts binary headers so", 2) +
       binaryFacet(f0) + binaryFacet(f1);
   const std::string path = writeBytes("solid_header.stl", bytes);
-  const StlReadResult r = readStl(path);
+  const StlReadResult r = readMeshFile(path);
   EXPECT_EQ(r.format, StlFormat::Binary);
   EXPECT_EQ(r.mesh.triangles.size(), 2u);
   EXPECT_EQ(r.mesh.vertices.size(), 4u);
 
   // Cut short, the same file must be reported as a truncated binary, not as bad ASCII.
   const std::string cut = writeBytes("solid_header_cut.stl", bytes.substr(0, bytes.size() - 7));
-  const std::string msg = inputErrorOf([&] { readStl(cut); });
+  const std::string msg = inputErrorOf([&] { readMeshFile(cut); });
   EXPECT_NE(msg.find(cut), std::string::npos) << msg;
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
 
   // The extension plays no part: ASCII text in a file called .bin is ASCII.
-  EXPECT_EQ(readStl(writeBytes("text.bin", kOneFacet)).format, StlFormat::Ascii);
+  EXPECT_EQ(readMeshFile(writeBytes("text.bin", kOneFacet)).format, StlFormat::Ascii);
 }
 
 TEST(StlFile, AsciiVariantsExportersWrite) {
@@ -305,7 +306,7 @@ TEST(StlFile, EveryMalformedFileNamesTheFileAndTheLine) {
   };
   for (const Case& c : cases) {
     const std::string path = writeBytes(c.name, c.bytes);
-    const std::string msg = inputErrorOf([&] { readStl(path); });
+    const std::string msg = inputErrorOf([&] { readMeshFile(path); });
     ASSERT_FALSE(msg.empty()) << c.name << " was accepted";
     EXPECT_EQ(msg.rfind(path, 0), 0u) << msg;  // starts with the file name
     if (c.line > 0) {
@@ -316,9 +317,9 @@ TEST(StlFile, EveryMalformedFileNamesTheFileAndTheLine) {
   }
 
   const std::string missing = (tempDir() / "does_not_exist.stl").string();
-  EXPECT_NE(inputErrorOf([&] { readStl(missing); }).find(missing + ": error: STL file not found"),
+  EXPECT_NE(inputErrorOf([&] { readMeshFile(missing); }).find(missing + ": error: cannot read the STL file: no such file"),
             std::string::npos);
-  EXPECT_NE(inputErrorOf([&] { readStl(tempDir().string()); }).find("directory"),
+  EXPECT_NE(inputErrorOf([&] { readMeshFile(tempDir().string()); }).find("directory"),
             std::string::npos);
 }
 
@@ -329,10 +330,10 @@ TEST(StlFile, UnreadableFileIsAnInputError) {
     fs::permissions(path, fs::perms::owner_all);
     GTEST_SKIP() << "running with permission to read any file (root)";
   }
-  const std::string msg = inputErrorOf([&] { readStl(path); });
+  const std::string msg = inputErrorOf([&] { readMeshFile(path); });
   fs::permissions(path, fs::perms::owner_all);
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
-  EXPECT_NE(msg.find("permission"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot be opened for reading"), std::string::npos) << msg;
 }
 
 TEST(StlFile, DegenerateFacetsAreDroppedAndReported) {
@@ -398,7 +399,7 @@ TEST(StlFile, GeneratorScriptsWriteReadableMeshes) {
     const std::string out = (tempDir() / ("gen" + std::to_string(k++) + ".stl")).string();
     const std::string cmd = "python3 " + scripts + g.args + " --out " + out + " 2> /dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    const StlReadResult r = readStl(out);
+    const StlReadResult r = readMeshFile(out);
     EXPECT_EQ(r.mesh.triangles.size(), g.triangles) << g.args;
     EXPECT_EQ(r.mesh.vertices.size(), g.vertices) << g.args;
     EXPECT_TRUE(r.warnings.empty()) << g.args;
