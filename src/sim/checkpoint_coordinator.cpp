@@ -244,12 +244,22 @@ void CheckpointCoordinator::periodicOutputs() {
 
 bool CheckpointCoordinator::dumping() const { return sc_.settings.output && sc_.settings.output->writeParticles; }
 
-void CheckpointCoordinator::startOfRun() { dumpIfDue(); }
+void CheckpointCoordinator::startOfRun() {
+  // An interval changed since the last simulate (the log's, which a dump without its own
+  // follows) counts from this one's start, where that one's final dump was written, as the
+  // log's does; retiming at the next dump would wait for the old interval.
+  if (dumping() && dumpSchedule.count > 0 && dumpInterval() != dumpSchedule.every) dumpSchedule.start(sc_.time, dumpInterval());
+  dumpIfDue();
+}
+
+double CheckpointCoordinator::dumpInterval() const {
+  const SceneSettings& set = sc_.settings;
+  return set.output->everyTime.value_or(set.logInterval > 0 ? set.logInterval : 1e300);
+}
 
 void CheckpointCoordinator::dumpIfDue() {
   if (!dumping()) return;
-  const SceneSettings& set = sc_.settings;
-  dumpSchedule.retime(set.output->everyTime.value_or(set.logInterval > 0 ? set.logInterval : 1e300));
+  dumpSchedule.retime(dumpInterval());
   if (!dumpSchedule.due(sc_.time, sc_.dt)) return;
   dumpSchedule.advancePast(sc_.time, sc_.dt);
   if (lastDumpStep_ != sc_.step) dumpNow();

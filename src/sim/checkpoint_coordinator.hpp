@@ -73,6 +73,7 @@ class CheckpointCoordinator {
   std::int64_t lastDumpStep_ = -1;
   std::int64_t resumedAtStep_ = -1;  // >= 0 until the first dump of a resume read the earlier ones
   bool dumping() const;
+  double dumpInterval() const;  // output_settings every_time, else the log's interval
   void dumpIfDue();
   // Every value of a checkpoint just read, against the deck (collective; InputError at loc).
   void validateLoaded(const std::string& path, const SourceLoc& loc, const io::CheckpointState& st) const;

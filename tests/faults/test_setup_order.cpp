@@ -1,8 +1,9 @@
 // Set-up order (issue 33): what a deck line sets takes effect whatever lines come after it,
 // and from where the deck says: a rate insertion avoids a mesh declared after it, and a log
-// interval changed between simulate lines counts from the start of the next simulate.
+// or dump interval changed between simulate lines counts from the start of the next simulate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -51,6 +52,18 @@ std::vector<long> steps(const fs::path& csv) {
   return out;
 }
 
+// The steps of the particles_STEP.h5 dumps in `folder`, in order.
+std::vector<long> dumpSteps(const fs::path& folder) {
+  std::vector<long> out;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("particles_", 0) == 0 && n.size() > 13 && n.substr(n.size() - 3) == ".h5")
+      out.push_back(std::stol(n.substr(10, n.size() - 13)));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace
 
 // A pulse placed 100 beads (of 300 in three pulses) through the floor mesh of the next line (the insertion copied
@@ -80,4 +93,24 @@ TEST(SetupOrder, ALogIntervalChangedBetweenSimulatesCountsFromTheNextStart) {
   const Result r = program(d, "run run.in --quiet --out o");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(steps(d / "o" / "thermo.csv"), (std::vector<long>{0, 10, 20, 30, 35, 40, 45, 50}));
+}
+
+// The dumps follow the log's interval when output_settings gives none: after the interval
+// went from 1e-4 s (10 steps) to 5e-5 s (5 steps) at step 30, the first dump of the second
+// simulate came at step 40, the old interval's next one, instead of 35. An output_settings
+// with its own every_time, given again between the simulates, counts from there too.
+TEST(SetupOrder, ADumpIntervalChangedBetweenSimulatesCountsFromTheNextStart) {
+  const fs::path d = tempDir("dump");
+  std::ofstream(d / "default.in") << meltdem::testsupport::packedBedDeck(
+      10, "write_to_terminal_timestep 1e-4\noutput_settings folder dumps\nsimulate time_steps 30\n"
+          "write_to_terminal_timestep 5e-5\nsimulate time_steps 20\n");
+  Result r = program(d, "run default.in --quiet --out o1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(dumpSteps(d / "o1" / "dumps"), (std::vector<long>{0, 10, 20, 30, 35, 40, 45, 50}));
+  std::ofstream(d / "own.in") << meltdem::testsupport::packedBedDeck(
+      10, "output_settings folder dumps every_time 1e-4\nsimulate time_steps 30\n"
+          "output_settings folder dumps every_time 5e-5\nsimulate time_steps 20\n");
+  r = program(d, "run own.in --quiet --out o2");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(dumpSteps(d / "o2" / "dumps"), (std::vector<long>{0, 10, 20, 30, 35, 40, 45, 50}));
 }
