@@ -1,5 +1,6 @@
 #include "files/output_manifest.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -48,6 +49,33 @@ std::string inside(const fs::path& folder, const fs::path& path) {
 bool isOwnFile(const std::string& rel) { return rel == kManifestName || rel == ".meltdem.lock"; }
 
 }  // namespace
+
+std::string steppedFileIn(const std::string& dir, const std::string& prefix, const std::string& suffix) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    if (n.size() <= prefix.size() + suffix.size() || n.compare(0, prefix.size(), prefix) != 0 ||
+        n.compare(n.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string step = n.substr(prefix.size(), n.size() - prefix.size() - suffix.size());
+    if (std::all_of(step.begin(), step.end(), [](char c) { return c >= '0' && c <= '9'; })) return n;
+  }
+  return {};
+}
+
+bool isInside(const std::string& folder, const std::string& path) { return !inside(folder, path).empty(); }
+
+std::string unlistedRun(const std::string& folder) {
+  std::error_code ec;
+  if (fs::exists(fs::path(folder) / kManifestName, ec)) return {};
+  for (const char* f : {"deck.resolved", "meltdem.log", "thermo.csv", "summary.json"})
+    if (fs::exists(fs::path(folder) / f, ec))
+      return "the output folder '" + folder + "' holds the outputs of an earlier run (" + f + ") but no " + kManifestName +
+             ", the list of the files that run wrote (a meltdem before the list wrote them, or the list was removed): this "
+             "run cannot tell them from your files, and its outputs would mix with them; move what you want to keep and "
+             "remove the folder (rm -r '" + folder + "'), or give this run another --out";
+  return {};
+}
 
 OutputManifest::~OutputManifest() {
   if (file_) std::fclose(file_);

@@ -4,7 +4,9 @@
 // unlisted. A new run into the folder first removes every file the list names (and the
 // folders that held them, once empty), so its outputs never mix with an earlier run's; a
 // resume continues the list. Only names inside the folder are listed, and the list never
-// names itself or the lock. Plain file I/O on the calling process (rank 0).
+// names itself or the lock. A folder an earlier run wrote without a list (a meltdem before
+// the list, or the list deleted) cannot be told apart from the user's files: a new run
+// refuses it (unlistedRun). Plain file I/O on the calling process (rank 0).
 #include <cstdio>
 #include <set>
 #include <string>
@@ -13,6 +15,18 @@
 namespace meltdem::io {
 
 inline constexpr const char* kManifestName = ".meltdem.files";
+
+// For a new run into `folder`: "" when the folder has a list or holds none of the files
+// every run writes (deck.resolved, meltdem.log, thermo.csv, summary.json); else the
+// refusal, naming the file found and the remedy.
+std::string unlistedRun(const std::string& folder);
+
+// A file of `dir` named prefix + digits + suffix (a dump's or a checkpoint's name with its
+// step), "" when there is none. A folder outside --out holds no list: such a file there is
+// an earlier run's, which a new run neither removes nor mixes with.
+std::string steppedFileIn(const std::string& dir, const std::string& prefix, const std::string& suffix);
+// Whether `path` lies inside `folder` (after resolving the folder's own links).
+bool isInside(const std::string& folder, const std::string& path);
 
 class OutputManifest {
  public:

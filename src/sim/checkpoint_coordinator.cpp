@@ -11,6 +11,7 @@
 #include "files/checkpoint.hpp"
 #include "files/h5_util.hpp"
 #include "files/mesh_xdmf.hpp"
+#include "files/output_manifest.hpp"
 #include "files/writable_folder.hpp"
 #include "parallel/exchange_all.hpp"
 #include "sim/schedule.hpp"
@@ -211,13 +212,30 @@ void CheckpointCoordinator::checkFolders() const {
     io::h5::bcast(sc_.mpi, why);
     if (!why.empty()) throw InputError(loc, "cannot write " + what + " into the folder '" + folder + "': " + why, remedy);
   };
-  if (dumping())
-    check(outPath(set.output->folder), set.output->loc, "particle dumps",
-          "give output_settings a folder you can write to (relative names are inside --out)");
+  // A new run removes the earlier run's files inside --out (its list); a folder outside
+  // holds no list, so an earlier run's files there would mix with this run's.
+  auto earlier = [&](const std::string& folder, const SourceLoc& loc, const std::string& prefix, const std::string& suffix,
+                     const std::string& what) {
+    if (!freshRun || !outsideChecked_.insert(folder).second) return;
+    std::string found = sc_.rank == 0 && !io::isInside(outDir_, folder + "/x") ? io::steppedFileIn(folder, prefix, suffix) : std::string();
+    io::h5::bcast(sc_.mpi, found);
+    if (!found.empty())
+      throw InputError(loc, "the folder '" + folder + "', outside --out, already holds " + what + " of an earlier run (" + found +
+                                "): a new run removes only what the last run wrote inside --out, and its files would mix with these",
+                       "remove them (" + folder + "/" + prefix + "*" + suffix + "), or give a name relative to --out");
+  };
+  if (dumping()) {
+    const std::string dir = outPath(set.output->folder);
+    check(dir, set.output->loc, "particle dumps", "give output_settings a folder you can write to (relative names are inside --out)");
+    earlier(dir, set.output->loc, "particles_", ".h5", "particle dumps");
+  }
   if (set.restart) {
     const std::string dir = std::filesystem::path(outPath(set.restart->filePattern)).parent_path().string();
     check(dir.empty() ? "." : dir, set.restart->loc, "checkpoints",
           "give restart a file pattern in a folder you can write to (relative names are inside --out)");
+    const std::string name = std::filesystem::path(set.restart->filePattern).filename().string();
+    const auto at = name.find("%s");
+    if (!dir.empty() && at != std::string::npos) earlier(dir, set.restart->loc, name.substr(0, at), name.substr(at + 2), "checkpoints");
   }
 }
 

@@ -54,6 +54,7 @@ class CheckpointCoordinator {
   // (created when missing) and take files; else an InputError at output_settings / restart.
   void checkFolders() const;
   bool probeFolders = true;  // false for meltdem check, which writes nothing and has no --out
+  bool freshRun = true;      // false for meltdem resume, which continues the files it finds
   std::string outPath(const std::string& file) const;
 
   std::size_t commandIndex = 0;  // deck command being executed
@@ -71,6 +72,7 @@ class CheckpointCoordinator {
   std::set<std::string> namedFiles_;  // written by write_restart
   std::vector<io::DumpRecord> dumps_;
   std::int64_t lastDumpStep_ = -1;
+  mutable std::set<std::string> outsideChecked_;  // folders outside --out checked for an earlier run's files
   std::int64_t resumedAtStep_ = -1;  // >= 0 until the first dump of a resume read the earlier ones
   bool dumping() const;
   double dumpInterval() const;  // output_settings every_time, else the log's interval

@@ -24,6 +24,7 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
       loop_(sc_, guards_, thermo_, checkpoints_) {
   checkpoints_.attach(loop_);
   checkpoints_.probeFolders = !opts_.checkOnly;
+  checkpoints_.freshRun = opts_.resumeFrom.empty();
   sc_.contact = sc_.add(std::make_unique<ContactModule>());
   // Rank 0 writes; every rank learns the outcome (no rank waits alone for a failed one).
   std::string failure;
@@ -37,8 +38,11 @@ Simulation::Simulation(MPI_Comm comm, io::Deck deck, RunOptions opts)
                 "; wait for that run to end, or give this one another --out";
     } else if (!ec) {
       // A new run first removes what the folder's last run wrote; a resume continues it.
-      failure = sc_.outputs.open(opts_.outDir, opts_.resumeFrom.empty(), filesTheDeckReads(), removedOutputs_);
-      if (!failure.empty()) failure += ": check that --out is a folder you can write to";
+      failure = opts_.resumeFrom.empty() ? io::unlistedRun(opts_.outDir) : std::string();
+      if (failure.empty()) {
+        failure = sc_.outputs.open(opts_.outDir, opts_.resumeFrom.empty(), filesTheDeckReads(), removedOutputs_);
+        if (!failure.empty()) failure += ": check that --out is a folder you can write to";
+      }
       sc_.outputs.add((std::filesystem::path(opts_.outDir) / "deck.resolved").string());
       sc_.outputs.add((std::filesystem::path(opts_.outDir) / "meltdem.log").string());
     }

@@ -175,3 +175,99 @@ TEST(OutputIntegrity, TheSameRunTwiceAndARunThatReadsTheEarlierCheckpoint) {
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(fs::exists(d / "o" / "cp_20.h5"));
 }
+
+// A folder an earlier run wrote without a list (a meltdem before .meltdem.files, or the
+// list removed): the new run removed nothing and its files mixed with the old run's
+// (cp_40, cp_60 and dumps 40-60 beside a 30-step run's). It is refused before anything is
+// written, with the remedy; once emptied, the run goes ahead.
+TEST(OutputIntegrity, ANewRunIntoAFolderAnEarlierRunLeftUnlistedIsRefused) {
+  const fs::path d = tempDir("unlisted");
+  std::ofstream(d / "long.in") << deck(std::string(kOutputs) + "simulate time_steps 60\n");
+  std::ofstream(d / "short.in") << deck(std::string(kOutputs) + "simulate time_steps 30\n");
+  ASSERT_EQ(program(d, "run long.in --quiet --out o").code, 0);
+  fs::remove(d / "o" / ".meltdem.files");
+  const std::vector<std::string> before = filesUnder(d / "o");
+  Result r = program(d, "run short.in --quiet --out o");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("the output folder 'o' holds the outputs of an earlier run (deck.resolved) but no .meltdem.files"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("remove the folder (rm -r 'o'), or give this run another --out"), std::string::npos) << r.output;
+  EXPECT_EQ(filesUnder(d / "o"), before);
+  // The user's own files alone in a folder are no earlier run.
+  fs::remove_all(d / "o");
+  fs::create_directories(d / "o");
+  std::ofstream(d / "o" / "notes.txt") << "mine\n";
+  r = program(d, "run short.in --quiet --out o");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(d / "o" / "cp_20.h5"));
+}
+
+// Dumps and checkpoints named by an absolute folder outside --out are on no list: a new run
+// wrote its own beside an earlier run's there (dumps 40-60 of a 60-step run beside those
+// of a 30-step one). Refused at the line that names the folder; a resume continues them.
+TEST(OutputIntegrity, AnEarlierRunsFilesInAFolderOutsideOutAreRefused) {
+  const fs::path d = tempDir("outside");
+  const std::string dumps = "write_to_terminal_timestep 1e-4\noutput_settings folder " + (d / "dumps").string() + "\n";
+  const std::string cps = "restart every_time 2e-4 file " + (d / "cps" / "cp_%s.h5").string() + " keep 10\n";
+  std::ofstream(d / "dumps.in") << deck(dumps + "simulate time_steps 60\n");
+  std::ofstream(d / "cps.in") << deck(cps + "simulate time_steps 60\n");
+  ASSERT_EQ(program(d, "run dumps.in --quiet --out o1").code, 0);
+  ASSERT_EQ(program(d, "run cps.in --quiet --out o2").code, 0);
+  Result r = program(d, "run dumps.in --quiet --out o3");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("dumps.in:13:1: error: the folder '" + (d / "dumps").string() +
+                          "', outside --out, already holds particle dumps of an earlier run (particles_"),
+            std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("remove them (" + (d / "dumps").string() + "/particles_*.h5)"), std::string::npos) << r.output;
+  r = program(d, "run cps.in --quiet --out o4");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("cps.in:12:1: error: the folder '" + (d / "cps").string() + "', outside --out, already holds checkpoints"),
+            std::string::npos) << r.output;
+  const Result resumed = program(d, "resume " + (d / "cps" / "cp_40.h5").string() + " --quiet --out o2");
+  EXPECT_EQ(resumed.code, 0) << resumed.output;
+}
+
+// The README's first command (inputs/scrap_charge.in, on 2 ranks), run twice into one --out
+// at a tenth of the scrap and 0.06 s (two pulses): the second run leaves the same files, each written
+// by it (none kept from the first), a log with one header and no gap, and a dump index
+// naming exactly the dumps in the folder.
+TEST(OutputIntegrity, TheReadmeCommandTwiceIntoOneOut) {
+  const fs::path d = tempDir("readme");
+  // mpirun from this (MPI singleton) process: without its OMPI/PMIX variables.
+  const std::string cmd = "env $(env | grep -E '^(OMPI|PMIX|OPAL|ORTE)_' | grep -v ALLOW_RUN_AS_ROOT | cut -d= -f1 | sed 's/^/-u /') "
+                          "timeout 300 mpirun --allow-run-as-root --oversubscribe -np 2 " + meltdem::testsupport::meltdemBinary() + " run " +
+                          std::string(MELTDEM_SOURCE_DIR) + "/inputs/scrap_charge.in --out out/scrap --quiet --var scale=0.1 "
+                          "--var t_end=0.06 --var log_dt=0.01";
+  ASSERT_EQ(meltdem::testsupport::shell("cd " + d.string() + " && " + cmd).code, 0);
+  const fs::path o = d / "out" / "scrap";
+  const std::vector<std::string> first = filesUnder(o);
+  fs::file_time_type newest = fs::file_time_type::min();
+  for (const std::string& f : first) newest = std::max(newest, fs::last_write_time(o / f));
+  const Result r = meltdem::testsupport::shell("cd " + d.string() + " && " + cmd);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(filesUnder(o), first);
+  for (const std::string& f : filesUnder(o)) EXPECT_GT(fs::last_write_time(o / f), newest) << f << " is the first run's";
+  std::ifstream csv(o / "thermo.csv");
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(csv, line)) rows.push_back(line);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0].rfind("time,", 0), 0u) << rows[0];
+  // Rows every 0.01 s, 0 to 0.06, and nothing else (no second header, no resume mark): each at
+  // the first step of the deck's 6e-5 s at or after its time.
+  ASSERT_EQ(rows.size(), 8u) << rows.size();
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const double t = std::stod(rows[k]), due = 0.01 * static_cast<double>(k - 1);
+    EXPECT_TRUE(t > due - 1e-9 && t < due + 6e-5) << rows[k];
+  }
+  std::ifstream x(o / "dumps" / "particles.xdmf");
+  const std::string index((std::istreambuf_iterator<char>(x)), {});
+  int dumps = 0;
+  for (const std::string& f : filesUnder(o / "dumps"))
+    if (f.rfind("particles_", 0) == 0 && f.size() > 3 && f.substr(f.size() - 3) == ".h5") {
+      ++dumps;
+      EXPECT_NE(index.find(f), std::string::npos) << f << " is not in the index";
+    }
+  // The deck's every_time 0.5: the dumps at 0 and at the end.
+  EXPECT_EQ(dumps, 2) << index;
+}
