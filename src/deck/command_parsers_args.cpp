@@ -51,6 +51,9 @@ Range heatCapacityRange() { return upTo(limits::kMaxHeatCapacity, "J/K"); }
 Range latentHeatRange() { return upTo(limits::kMaxLatentHeat, "J/kg"); }
 Range powerRange() { return symmetric(limits::kMaxPower, "W"); }
 Range viscosityRange() { return upTo(limits::kMaxViscosity, "Pa s"); }
+Range positiveMass(const char* unit) { return upTo(limits::kMaxMass, unit); }
+Range areaRange() { return upTo(limits::kMaxLength * limits::kMaxLength, "m^2"); }
+Range volumeRange() { return upTo(limits::kMaxLength * limits::kMaxLength * limits::kMaxLength, "m^3"); }
 
 namespace {
 

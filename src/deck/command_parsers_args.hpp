@@ -52,6 +52,9 @@ Range heatCapacityRange();   // (0, kMaxHeatCapacity] (J/K, a whole body's)
 Range latentHeatRange();     // (0, kMaxLatentHeat]
 Range powerRange();          // |P| <= kMaxPower
 Range viscosityRange();      // (0, kMaxViscosity]
+Range positiveMass(const char* unit);  // (0, kMaxMass] in `unit` (kg, kg/s)
+Range areaRange();           // (0, kMaxLength^2]
+Range volumeRange();         // (0, kMaxLength^3]
 
 struct KeySpec {
   std::string_view name;

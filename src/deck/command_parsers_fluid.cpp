@@ -221,7 +221,7 @@ void parseEnableCfdCoupling(ParseContext& c, const CommandLine& cl) {
                       "buoyancy and drag need the liquid's density: add 'fluid_density RHOF'");
   }
   f.liquidLevel = a.number("liquid_level", lengthRange());
-  f.levelCrossSection = a.number("liquid_cross_section", positive());
+  f.levelCrossSection = a.number("liquid_cross_section", areaRange());
   if (const Token* t = a.keyToken("liquid_cross_section"); t && f.forces && !a.has("liquid_level"))
     c.error(a.at(*t), "liquid_cross_section makes the liquid level rise, but no liquid_level is given",
             "add 'liquid_level H' (the starting height of the free surface), or drop liquid_cross_section");

@@ -136,7 +136,7 @@ void parseEnableParticleMelting(ParseContext& c, const CommandLine& cl) {
   else if (!vol && !rad)
     c.error(m.loc, "enable_particle_melting needs 'minimum_volume V' or 'minimum_radius R'",
             "one of them is mandatory, e.g. minimum_volume 1e-11");
-  m.minimumVolume = a.number("minimum_volume", positive());
+  m.minimumVolume = a.number("minimum_volume", volumeRange());
   m.minimumRadius = a.number("minimum_radius", positiveLength());
   if (auto y = a.yesNo("disable_conduction")) m.disableConduction = *y;
   if (auto y = a.yesNo("enable_liquid_solidification")) {

@@ -102,9 +102,9 @@ void parseRateInsertion(ParseContext& c, const CommandLine& cl) {
                          " needs 'mass_rate KG_PER_S', 'particle_rate N_PER_S', 'mass KG' or 'particle_count N'",
             "e.g. mass_rate 0.5, or mass 2 with end_time");
   }
-  if (auto r = a.number("mass_rate", positive())) ins.massRate = true, ins.rate = *r;
+  if (auto r = a.number("mass_rate", positiveMass("kg/s"))) ins.massRate = true, ins.rate = *r;
   if (auto r = a.number("particle_rate", positive())) ins.massRate = false, ins.rate = *r;
-  if (auto m = a.number("mass", positive())) ins.massRate = true, ins.total = *m;
+  if (auto m = a.number("mass", positiveMass("kg"))) ins.massRate = true, ins.total = *m;
   if (auto n = a.integer("particle_count", 1, kMaxInt)) ins.massRate = false, ins.total = static_cast<double>(*n);
   for (const char* k : {"mass", "particle_count"})
     if (const Token* t = a.keyToken(k); t && !a.has("end_time") && !a.mistyped("end_time"))

@@ -217,7 +217,9 @@ void CheckpointCoordinator::checkFolders() const {
   auto earlier = [&](const std::string& folder, const SourceLoc& loc, const std::string& prefix, const std::string& suffix,
                      const std::string& what) {
     if (!freshRun || !outsideChecked_.insert(folder).second) return;
-    std::string found = sc_.rank == 0 && !io::isInside(outDir_, folder + "/x") ? io::steppedFileIn(folder, prefix, suffix) : std::string();
+    // A file in `folder` lies inside --out when the folder is --out or below it.
+    const bool outside = sc_.rank == 0 && !io::isInside(outDir_, folder + "/x");
+    std::string found = outside ? io::steppedFileIn(folder, prefix, suffix) : std::string();
     io::h5::bcast(sc_.mpi, found);
     if (!found.empty())
       throw InputError(loc, "the folder '" + folder + "', outside --out, already holds " + what + " of an earlier run (" + found +

@@ -50,29 +50,30 @@ TEST(InputValues, ACsvIdBeyondWhatLaterIdsCanFollowIsRefusedAtItsCell) {
 
 // initial_liquid_mass 1e300 ran with the mass and energy errors null (inf / inf); the same
 // for temperatures that make T^4 overflow, and for every other thermal and fluid property.
-// Each case puts one value beyond the range docs/deck.md gives into a deck that `check`
-// accepts, and expects the report at that value's own line and column, with the range.
+// Each case puts a value of a deck that `check` accepts beyond the range docs/deck.md gives;
+// every one is expected reported at its own line and column, with the range.
 TEST(InputValues, AbsurdPhysicalInputsAreRefusedAtTheirLineWithTheLimit) {
   const fs::path d = tempDir("physical");
   const std::string thermal = "thermalConductivity 1 thermalCapacity 1000 latentHeat 3e5 Tmelt 1000 emissivity 0.5 ";
-  auto base = [&](const std::string& fluid) {
+  auto base = [&](const std::string& insertion, const std::string& fluid) {
     std::string deck = withLine9(
-        "enable_heat_transfer initial_particle_temperature 300 enable_radiation yes surroundings_temperature 300\n"
-        "set particle_property heat_source 1\n" + fluid);
+        insertion + "\nenable_heat_transfer initial_particle_temperature 300 enable_radiation yes surroundings_temperature 300\n"
+        "enable_particle_melting minimum_volume 1e-12\nset particle_property heat_source 1\n" + fluid);
     const auto at = deck.find("coefficientFriction 0.5");
     deck.insert(at, thermal);
     deck.insert(deck.find("enable_gravity"), "particle_contact_model normal hooke tangential history characteristic_velocity 2\n");
     return deck;
   };
   // Ranz-Marshall for the liquid and the gas, and constant coefficients.
-  const std::string ranz = base(
+  const std::string rate = "insertion mode rate_in_region id I region fill particle_distribution d insert_every_time 1e-3 ";
+  const std::string ranz = base(rate + "mass_rate 0.01",
       "enable_cfd_coupling fluid_temperature 300 ranz_marshall fluid_conductivity 0.6 fluid_viscosity 1e-3 "
       "fluid_density 1000 fluid_heat_capacity 4180 fluid_velocity (0,0,0.1) cell_heat_capacity 50 liquid_level 0.01 "
       "gas_temperature 1500 gas_ranz_marshall gas_conductivity 0.08 gas_viscosity 5e-5 gas_density 0.3 "
       "gas_heat_capacity 1200 gas_velocity (0,0,0.2)");
-  const std::string constant = base(
+  const std::string constant = base(rate + "mass 0.01 end_time 0.01",
       "enable_cfd_coupling fluid_temperature 300 heat_transfer_coefficient 100 fluid_heat_capacity 50 "
-      "fluid_density 1000 liquid_level 0.01 gas_temperature 1500 gas_heat_transfer_coefficient 30 "
+      "fluid_density 1000 liquid_level 0.01 liquid_cross_section 4e-4 gas_temperature 1500 gas_heat_transfer_coefficient 30 "
       "initial_liquid_mass 1e-3");
   struct Case {
     const std::string* deck;
@@ -80,6 +81,11 @@ TEST(InputValues, AbsurdPhysicalInputsAreRefusedAtTheirLineWithTheLimit) {
     std::string says;      // the report, after "error: "
   };
   const std::vector<Case> cases = {
+      {&ranz, "mass_rate 0.01", "mass_rate 1e300", "'mass_rate' must be in (0, 1e+27] kg/s, got '1e300'"},
+      {&ranz, "minimum_volume 1e-12", "minimum_volume 1e19", "'minimum_volume' must be in (0, 1e+18] m^3, got '1e19'"},
+      {&constant, "mass 0.01", "mass 1e28", "'mass' must be in (0, 1e+27] kg, got '1e28'"},
+      {&constant, "liquid_cross_section 4e-4", "liquid_cross_section 1e300",
+       "'liquid_cross_section' must be in (0, 1000000000000] m^2, got '1e300'"},
       {&ranz, "thermalConductivity 1 ", "thermalConductivity 1e7 ", "'thermalConductivity' must be in (0, 1000000] W/(m K), got '1e7'"},
       {&ranz, "thermalCapacity 1000", "thermalCapacity 2e6", "'thermalCapacity' must be in (0, 1000000] J/(kg K), got '2e6'"},
       {&ranz, "latentHeat 3e5", "latentHeat 1e10", "'latentHeat' must be in (0, 1000000000] J/kg, got '1e10'"},

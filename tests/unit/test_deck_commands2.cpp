@@ -558,7 +558,7 @@ TEST(DeckCommands2, LiquidSolidificationNeedsCfdCouplingAnywhere) {
 }
 
 TEST(DeckCommands2, MeltingMinimumSizes) {
-  expectOne(kHeat + "enable_particle_melting minimum_volume 0\n", "deck.in:6:40", {"'minimum_volume' must be > 0"});
+  expectOne(kHeat + "enable_particle_melting minimum_volume 0\n", "deck.in:6:40", {"'minimum_volume' must be in (0, 1e+18] m^3"});
   expectOne(kHeat + "enable_particle_melting minimum_radius -1e-3\n", "deck.in:6:40", {"'minimum_radius' must be in (0, 1000000] m"});
   expectOne(kHeat + "enable_particle_melting minimum_radius 0\n", "deck.in:6:40", {"'minimum_radius' must be in (0, 1000000] m"});
 }

@@ -309,7 +309,7 @@ TEST(DeckErrors, MeltingRules) {
             {"enable_liquid_solidification yes needs an enable_cfd_coupling command in the deck"});
   expectOne(heat + "enable_particle_melting minimum_radius 1e-3 attenuate_solidification 0\n", "deck.in:6:70",
             {"'attenuate_solidification' must be > 0"});
-  expectOne(heat + "enable_particle_melting minimum_volume -1\n", "deck.in:6:40", {"'minimum_volume' must be > 0"});
+  expectOne(heat + "enable_particle_melting minimum_volume -1\n", "deck.in:6:40", {"'minimum_volume' must be in (0, 1e+18] m^3"});
 }
 
 // Aspherix's spelling: number_of_shells N alone selects the shell model, N = 1 the uniform one.

@@ -64,7 +64,7 @@ TEST(DeckRateInsertion, TotalOverTheInterval) {
   expectOne(ins + "particle_count 40\n", "deck.in:8:71", {"no end_time is given", "particle_rate N_PER_S"});
   expectOne(ins + "mass_rate 1 mass 2 end_time 1\n", "deck.in:8:83", {"not 'mass_rate' and 'mass'"});
   expectOne(ins + "particle_count 2.5 end_time 1\n", "deck.in:8:86", {"particle_count"});
-  expectOne(ins + "mass 0 end_time 1\n", "deck.in:8:76", {"'mass' must be > 0"});
+  expectOne(ins + "mass 0 end_time 1\n", "deck.in:8:76", {"'mass' must be in (0, 1e+27] kg"});
 }
 
 TEST(DeckRateInsertion, StreamVelocityMustEnterThroughTheFace) {
