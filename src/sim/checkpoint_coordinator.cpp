@@ -11,6 +11,7 @@
 #include "files/checkpoint.hpp"
 #include "files/h5_util.hpp"
 #include "files/mesh_xdmf.hpp"
+#include "files/output_manifest.hpp"
 #include "files/writable_folder.hpp"
 #include "parallel/exchange_all.hpp"
 #include "sim/schedule.hpp"
@@ -211,13 +212,32 @@ void CheckpointCoordinator::checkFolders() const {
     io::h5::bcast(sc_.mpi, why);
     if (!why.empty()) throw InputError(loc, "cannot write " + what + " into the folder '" + folder + "': " + why, remedy);
   };
-  if (dumping())
-    check(outPath(set.output->folder), set.output->loc, "particle dumps",
-          "give output_settings a folder you can write to (relative names are inside --out)");
+  // A new run removes the earlier run's files inside --out (its list); a folder outside
+  // holds no list, so an earlier run's files there would mix with this run's.
+  auto earlier = [&](const std::string& folder, const SourceLoc& loc, const std::string& prefix, const std::string& suffix,
+                     const std::string& what) {
+    if (!freshRun || !outsideChecked_.insert(folder).second) return;
+    // A file in `folder` lies inside --out when the folder is --out or below it.
+    const bool outside = sc_.rank == 0 && !io::isInside(outDir_, folder + "/x");
+    std::string found = outside ? io::steppedFileIn(folder, prefix, suffix) : std::string();
+    io::h5::bcast(sc_.mpi, found);
+    if (!found.empty())
+      throw InputError(loc, "the folder '" + folder + "', outside --out, already holds " + what + " of an earlier run (" + found +
+                                "): a new run removes only what the last run wrote inside --out, and its files would mix with these",
+                       "remove them (" + folder + "/" + prefix + "*" + suffix + "), or give a name relative to --out");
+  };
+  if (dumping()) {
+    const std::string dir = outPath(set.output->folder);
+    check(dir, set.output->loc, "particle dumps", "give output_settings a folder you can write to (relative names are inside --out)");
+    earlier(dir, set.output->loc, "particles_", ".h5", "particle dumps");
+  }
   if (set.restart) {
     const std::string dir = std::filesystem::path(outPath(set.restart->filePattern)).parent_path().string();
     check(dir.empty() ? "." : dir, set.restart->loc, "checkpoints",
           "give restart a file pattern in a folder you can write to (relative names are inside --out)");
+    const std::string name = std::filesystem::path(set.restart->filePattern).filename().string();
+    const auto at = name.find("%s");
+    if (!dir.empty() && at != std::string::npos) earlier(dir, set.restart->loc, name.substr(0, at), name.substr(at + 2), "checkpoints");
   }
 }
 
@@ -244,12 +264,22 @@ void CheckpointCoordinator::periodicOutputs() {
 
 bool CheckpointCoordinator::dumping() const { return sc_.settings.output && sc_.settings.output->writeParticles; }
 
-void CheckpointCoordinator::startOfRun() { dumpIfDue(); }
+void CheckpointCoordinator::startOfRun() {
+  // An interval changed since the last simulate (the log's, which a dump without its own
+  // follows) counts from this one's start, where that one's final dump was written, as the
+  // log's does; retiming at the next dump would wait for the old interval.
+  if (dumping() && dumpSchedule.count > 0 && dumpInterval() != dumpSchedule.every) dumpSchedule.start(sc_.time, dumpInterval());
+  dumpIfDue();
+}
+
+double CheckpointCoordinator::dumpInterval() const {
+  const SceneSettings& set = sc_.settings;
+  return set.output->everyTime.value_or(set.logInterval > 0 ? set.logInterval : 1e300);
+}
 
 void CheckpointCoordinator::dumpIfDue() {
   if (!dumping()) return;
-  const SceneSettings& set = sc_.settings;
-  dumpSchedule.retime(set.output->everyTime.value_or(set.logInterval > 0 ? set.logInterval : 1e300));
+  dumpSchedule.retime(dumpInterval());
   if (!dumpSchedule.due(sc_.time, sc_.dt)) return;
   dumpSchedule.advancePast(sc_.time, sc_.dt);
   if (lastDumpStep_ != sc_.step) dumpNow();
