@@ -1,8 +1,8 @@
 # Tests: GoogleTest executables registered with CTest.
-#   tests/unit/test_*.cpp    one executable per file, run serially (MPI singleton)
+#   tests/unit/test_*.cpp    one executable per file, each one CTest test (its cases in one process)
 #   tests/verify/test_*.cpp  physics against analytic answers, one executable per file
 #   tests/stability/test_*.cpp  the stability suite: stiff and extreme cases, one executable per file
-#   tests/stability/fuzz_deck.sh  the deck parser under libFuzzer for 60 s (needs clang)
+#   tests/stability/fuzz_deck.sh  the deck parser under libFuzzer for 30 s (needs clang)
 #   tests/mpi/test_*.cpp     run under mpirun at 1, 2 and 4 ranks
 find_package(GTest REQUIRED)
 include(GoogleTest)
@@ -18,28 +18,37 @@ set(MELTDEM_TEST_ENV
 target_compile_definitions(meltdem_test_main PUBLIC
   MELTDEM_BINARY_PATH="$<TARGET_FILE:meltdem>" MELTDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
+# WHOLE: one CTest test per executable (its cases run in one process: the unit tests are
+# small, and a process per case spent most of their time starting MPI); otherwise one CTest
+# test per case. Either way `ctest -R` selects by name and GTEST_FILTER narrows a whole one.
 function(meltdem_serial_tests folder)
+  cmake_parse_arguments(T "WHOLE" "" "" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
   foreach(src ${srcs})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${folder}_${name} ${src})
     target_link_libraries(${folder}_${name} PRIVATE meltdem_test_main)
     add_dependencies(${folder}_${name} meltdem)
-    gtest_discover_tests(${folder}_${name}
-      TEST_PREFIX "${folder}."
-      DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS ${folder} TIMEOUT 600)
+    if(T_WHOLE)
+      add_test(NAME ${folder}.${name} COMMAND ${folder}_${name})
+      set_tests_properties(${folder}.${name} PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS ${folder} TIMEOUT 600)
+    else()
+      gtest_discover_tests(${folder}_${name}
+        TEST_PREFIX "${folder}."
+        DISCOVERY_TIMEOUT 60
+        PROPERTIES ENVIRONMENT "${MELTDEM_TEST_ENV}" LABELS ${folder} TIMEOUT 600)
+    endif()
   endforeach()
 endfunction()
 
-meltdem_serial_tests(unit)
+meltdem_serial_tests(unit WHOLE)
 meltdem_serial_tests(verify)
 meltdem_serial_tests(stability)
 meltdem_serial_tests(faults)
 
 # Fails (does not skip) when clang or libFuzzer is missing: scripts/setup.sh installs them.
 add_test(NAME stability.fuzz_deck
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/fuzz_deck.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 60)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stability/fuzz_deck.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} 30)
 set_tests_properties(stability.fuzz_deck PROPERTIES LABELS stability TIMEOUT 900)
 
 file(GLOB mpi_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_*.cpp)

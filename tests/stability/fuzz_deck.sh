@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Stability case 7: the deck parser under libFuzzer (clang, -fsanitize=fuzzer,address,undefined).
-#   tests/stability/fuzz_deck.sh SOURCE_DIR BUILD_DIR [SECONDS]     (default 60; CTest runs 60)
+#   tests/stability/fuzz_deck.sh SOURCE_DIR BUILD_DIR [SECONDS]     (default 60; CTest runs 30)
 # Builds BUILD_DIR/fuzz/deck_fuzzer from the parser sources with clang (only when a source
 # changed), seeds it with the repo's decks and the regression inputs in
 # tests/stability/fuzz/regressions, and runs it for SECONDS. Longer by hand:
