@@ -199,10 +199,8 @@ void HeatModule::checkRadiatingSurfaces() const {
   // field of fixed width: a scene with more is refused before step 1 (also by check).
   std::string names;
   std::size_t n = 0;
-  for (const auto& w : contacts_.forces().walls()) {
-    if (!w->temperature() && !radiation_->settings().refractoryWalls) continue;
-    names += (n++ ? ", " : "") + w->name();
-  }
+  for (const auto& w : contacts_.forces().walls())
+    if (radiation_->seesWall(*w)) names += (n++ ? ", " : "") + w->name();
   if (surroundings_ && surroundings_->radiatingSurface()) names += (n++ ? ", " : "") + std::string("the liquid's surface");
   const std::size_t most = RadiationNetwork::kFarSlots - 1;
   if (n <= most) return;

@@ -255,8 +255,8 @@ void RadiationNetwork::setScene(const Comm& comm, const ContactForces& contacts,
   sinkT_.clear();
   sinkT4_.clear();
   for (const auto& w : walls) {
+    if (!seesWall(*w)) continue;
     const bool sink = w->temperature().has_value();
-    if (!sink && !set_.refractoryWalls) continue;
     FarSurface f;
     f.wall = w.get();
     f.emissivity = sink ? eps[static_cast<std::size_t>(w->material())] : 0.0;

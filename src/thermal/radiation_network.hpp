@@ -83,6 +83,9 @@ class RadiationNetwork {
   RadiationNetwork(RadiationSettings settings, FieldId scaleField, FieldId refField, FieldId farField,
                    FieldId farRefField);
   const RadiationSettings& settings() const { return set_; }
+  // Whether rays end on wall w (a far-field surface): held at a temperature (a grey sink),
+  // or without one when the settings make such walls refractory.
+  bool seesWall(const Wall& w) const { return w.temperature().has_value() || set_.refractoryWalls; }
   // How far beyond contact the list must reach for the pairs (m), rmax the largest radius.
   double listReach(double rmax) const;
   // The largest max_relative_radius whose listReach(rmax) is at most `reach`.
