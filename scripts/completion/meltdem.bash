@@ -14,28 +14,22 @@ _meltdem() {
     --out) mapfile -t COMPREPLY < <(compgen -d -- "$cur"); return ;;
     --var|--steps|--until-time) COMPREPLY=(); return ;;
   esac
+  local opts glob
   case "$sub" in
-    run|check)
-      if [[ "$cur" == -* ]]; then
-        local opts="--var --help"
-        [ "$sub" = run ] && opts="--out --var --quiet --help"
-        mapfile -t COMPREPLY < <(compgen -W "$opts" -- "$cur")
-      else
-        mapfile -t COMPREPLY < <(compgen -f -X '!*.in' -- "$cur"; compgen -d -- "$cur")
-      fi ;;
-    resume|info)
-      if [[ "$cur" == -* ]]; then
-        local opts="--deck --help"
-        [ "$sub" = resume ] && opts="--steps --until-time --out --quiet --allow-changed-files --help"
-        mapfile -t COMPREPLY < <(compgen -W "$opts" -- "$cur")
-      else
-        mapfile -t COMPREPLY < <(compgen -f -X '!*.h5' -- "$cur"; compgen -d -- "$cur")
-      fi ;;
+    run) opts="--out --var --quiet --help" glob='*.in' ;;
+    check) opts="--var --help" glob='*.in' ;;
+    resume) opts="--steps --until-time --out --quiet --allow-changed-files --help" glob='*.h5' ;;
+    info) opts="--deck --help" glob='*.h5' ;;
     help)
       [ "$COMP_CWORD" -eq 2 ] || return
-      local words
-      words=$("${COMP_WORDS[0]}" help 2>/dev/null | tail -n +2)
-      mapfile -t COMPREPLY < <(compgen -W "$words" -- "$cur") ;;
+      mapfile -t COMPREPLY < <(compgen -W "$("${COMP_WORDS[0]}" help 2>/dev/null | tail -n +2)" -- "$cur")
+      return ;;
+    *) return ;;
   esac
+  if [[ "$cur" == -* ]]; then
+    mapfile -t COMPREPLY < <(compgen -W "$opts" -- "$cur")
+  else
+    mapfile -t COMPREPLY < <(compgen -f -X "!$glob" -- "$cur"; compgen -d -- "$cur")
+  fi
 }
 complete -o filenames -F _meltdem meltdem
